@@ -1,0 +1,124 @@
+// A message as a row and back, for every topic type.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "wmr/telemetry/codec.hpp"
+
+namespace wmr::telemetry {
+namespace {
+
+bus::Task sample_task() {
+  bus::Task t;
+  t.robot = "mario";
+  t.task_id = 7;
+  t.step = 2;
+  t.steps_total = 3;
+  t.start_period = 1234;
+  t.label = "park, \"carefully\"";
+  t.kind = bus::TaskKind::kPosture;
+  t.law = "dfl_posture";
+  t.params = {{bus::Name("k1"), 0.1}, {bus::Name("k2"), -2.5e-7}};
+  t.goal = {-1.0, 0.25, 3.141592653589793};
+  t.trajectory.type = "spline";
+  t.trajectory.timing = "rest_to_rest";
+  t.trajectory.params = {{bus::Name("duration"), 20.0}};
+  t.trajectory.waypoints = {{0.0, 0.0, 0.0}, {1.0 / 3.0, 2.0, -0.5}};
+  t.trajectory.backward = true;
+  t.has_xi0 = true;
+  t.xi0 = -0.15;
+  t.timeout_s = 60.0;
+  t.timeout_fails = true;
+  t.terminal_bounds = true;
+  t.within_distance_m = 0.002;
+  return t;
+}
+
+TEST(Codec, ColumnsFlattenNestedStructsInIdlOrder) {
+  const auto cols = columns<bus::Task>();
+  std::vector<std::string> names;
+  for (const auto& c : cols) names.push_back(c.name);
+  ASSERT_GE(names.size(), 12u);
+  EXPECT_EQ(names[0], "robot");
+  EXPECT_NE(std::find(names.begin(), names.end(), "goal.theta"), names.end());
+  EXPECT_NE(std::find(names.begin(), names.end(), "trajectory.waypoints"), names.end());
+  for (const auto& c : cols) {
+    if (c.name == "goal.x") {
+      EXPECT_EQ(c.type, ColumnType::kReal);
+    } else if (c.name == "kind") {
+      EXPECT_EQ(c.type, ColumnType::kText);
+    } else if (c.name == "step" || c.name == "has_xi0") {
+      EXPECT_EQ(c.type, ColumnType::kInteger);
+    }
+  }
+}
+
+TEST(Codec, TaskRoundTripsExactly) {
+  const bus::Task t = sample_task();
+  const auto row = encode(t);
+  ASSERT_EQ(row.size(), columns<bus::Task>().size());
+  EXPECT_EQ(decode<bus::Task>(row), t);
+}
+
+TEST(Codec, EveryTopicTypeRoundTrips) {
+  bus::ControlState cs;
+  cs.robot = "r2";
+  cs.seq = 99;
+  cs.law = "polar";
+  cs.status = 3;
+  cs.e1 = 0.1 + 0.2;  // not a short decimal
+  cs.sigma = 1.0;
+  EXPECT_EQ(decode<bus::ControlState>(encode(cs)), cs);
+  bus::TaskStatus st;
+  st.robot = "mario";
+  st.source = "controller";
+  st.state = bus::TaskState::kCancelled;
+  st.message.assign_truncated("terminal_bounds");
+  EXPECT_EQ(decode<bus::TaskStatus>(encode(st)), st);
+  bus::Clock c{42, 2'100'000'000, 42, true};
+  EXPECT_EQ(decode<bus::Clock>(encode(c)), c);
+  bus::EncoderSample e;
+  e.seq = 4'000'000'000u;
+  e.ticks_right = 65535;
+  e.dphi_left = -1e-300;
+  EXPECT_EQ(decode<bus::EncoderSample>(encode(e)), e);
+  bus::WheelCommand w;
+  w.stamp_ns = -5;
+  w.omega_right = 20.0;
+  EXPECT_EQ(decode<bus::WheelCommand>(encode(w)), w);
+}
+
+TEST(Codec, NullReadsBackAsNan) {
+  bus::Pose p;
+  p.x = std::nan("");
+  auto row = encode(p);
+  for (auto& v : row) {
+    if (const auto* d = std::get_if<double>(&v); d != nullptr && std::isnan(*d))
+      v = std::monostate{};
+  }
+  EXPECT_TRUE(std::isnan(decode<bus::Pose>(row).x));
+}
+
+TEST(Codec, BadCellsAreNamed) {
+  auto row = encode(sample_task());
+  const auto cols = columns<bus::Task>();
+  for (std::size_t i = 0; i < cols.size(); ++i) {
+    if (cols[i].name == "kind") row[i] = std::string("reverse");
+  }
+  try {
+    (void)decode<bus::Task>(row);
+    FAIL() << "a bad enum name must be refused";
+  } catch (const RecordingError& e) {
+    EXPECT_NE(std::string(e.what()).find("kind = 'reverse'"), std::string::npos) << e.what();
+  }
+  row = encode(sample_task());
+  for (std::size_t i = 0; i < cols.size(); ++i) {
+    if (cols[i].name == "params") row[i] = std::string("[{\"name\": 3}]");
+  }
+  EXPECT_THROW((void)decode<bus::Task>(row), RecordingError);
+  row.pop_back();
+  EXPECT_THROW((void)decode<bus::Task>(row), RecordingError);
+}
+
+}  // namespace
+}  // namespace wmr::telemetry

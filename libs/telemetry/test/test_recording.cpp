@@ -1,0 +1,237 @@
+// Writing and reading recordings: counts, gaps, splits, a SIGKILL mid-recording, bad input.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <thread>
+
+#include "wmr/telemetry/reader.hpp"
+#include "wmr/telemetry/writer.hpp"
+
+namespace wmr::telemetry {
+namespace {
+
+namespace fs = std::filesystem;
+
+class RecordingTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("wmr_telemetry_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+bus::Pose pose(std::uint32_t k) {
+  bus::Pose p;
+  p.robot = "mario";
+  p.seq = k;
+  p.stamp_ns = static_cast<std::int64_t>(k) * 50'000'000;
+  p.x = 0.001 * k;
+  p.y = std::sin(0.01 * k);
+  p.theta = 1.0 / (k + 1.0);
+  return p;
+}
+
+TEST_F(RecordingTest, RowsEqualAppendedSamplesAndMetadataIsKept) {
+  const fs::path file = dir_ / "run.db";
+  {
+    RecordingWriter w(file, {{"backend", "fastdds"}, {"period_s", "0.05"}});
+    const auto id = w.add_topic(topic_spec<bus::Pose>("mario", "pose", "lockstep"));
+    for (std::uint32_t k = 0; k < 500; ++k) w.append_message(id, 1000 + k, pose(k));
+    w.set_metadata("task_file", "deploy/tasks/eight_matched.yaml");
+    w.close();
+    EXPECT_EQ(w.counters(id).samples, 500u);
+    EXPECT_EQ(w.counters(id).seq_gaps, 0u);
+  }
+  const auto rec = Recording::open(file);
+  EXPECT_EQ(rec.meta("format"), "wmr-recording/1");
+  EXPECT_EQ(rec.meta("backend"), "fastdds");
+  EXPECT_EQ(rec.meta("task_file"), "deploy/tasks/eight_matched.yaml");
+  EXPECT_FALSE(rec.meta("start_time").empty());
+  EXPECT_FALSE(rec.meta("end_time").empty());
+  const auto& t = rec.topic("mario", "pose");
+  EXPECT_EQ(t.samples, 500u);
+  EXPECT_EQ(t.type, "wmr::msg::Pose");
+  EXPECT_EQ(t.qos, "lockstep");
+  const auto poses = rec.read<bus::Pose>("mario", "pose");
+  ASSERT_EQ(poses.size(), 500u);
+  for (std::uint32_t k = 0; k < 500; ++k) {
+    EXPECT_EQ(poses[k].msg, pose(k));
+    EXPECT_EQ(poses[k].recv_ns, 1000 + k);
+  }
+  EXPECT_TRUE(rec.gaps().empty());
+}
+
+TEST_F(RecordingTest, GapCountingFindsADroppedSample) {
+  const fs::path file = dir_ / "gaps.db";
+  {
+    RecordingWriter w(file, {});
+    const auto id = w.add_topic(topic_spec<bus::Pose>("mario", "pose", "state"));
+    for (std::uint32_t k : {0u, 1u, 2u, 4u, 5u, 9u, 9u, 10u}) w.append_message(id, k, pose(k));
+    const auto c = w.counters(id);
+    EXPECT_EQ(c.samples, 8u);
+    EXPECT_EQ(c.seq_gaps, 4u);  // 3, and 6..8
+    EXPECT_EQ(c.out_of_order, 1u);
+  }
+  const auto rec = Recording::open(file);
+  EXPECT_EQ(rec.topic("mario", "pose").seq_gaps, 4u);
+  EXPECT_EQ(rec.topic("mario", "pose").out_of_order, 1u);
+  const auto gaps = rec.gaps();
+  ASSERT_EQ(gaps.size(), 2u);
+  EXPECT_EQ(gaps[0].table, "mario/pose");
+  EXPECT_EQ(gaps[0].after_seq, 2u);
+  EXPECT_EQ(gaps[0].next_seq, 4u);
+  EXPECT_EQ(gaps[0].missing, 1u);
+  EXPECT_EQ(gaps[1].after_seq, 5u);
+  EXPECT_EQ(gaps[1].missing, 3u);
+}
+
+TEST_F(RecordingTest, SplitsBySizeAndReadsThePartsInOrder) {
+  const fs::path file = dir_ / "long.db";
+  WriterOptions o;
+  o.split_bytes = 64 * 1024;
+  o.commit_period_s = 0.05;
+  std::size_t parts = 0;
+  {
+    RecordingWriter w(file, {{"mode", "realtime"}}, o);
+    const auto id = w.add_topic(topic_spec<bus::Pose>("mario", "pose", "state"));
+    for (std::uint32_t k = 0; k < 6000; ++k) {
+      w.append_message(id, k, pose(k));
+      if (k % 500 == 499) w.flush();
+    }
+    w.close();
+    parts = w.parts().size();
+  }
+  ASSERT_GE(parts, 3u);
+  for (std::size_t i = 0; i < parts; ++i) {
+    const fs::path p = part_path(file, i);
+    ASSERT_TRUE(fs::exists(p)) << p;
+    EXPECT_LT(fs::file_size(p), 2 * 64 * 1024 + 64 * 1024) << p;  // bounded
+  }
+  EXPECT_EQ(part_path(file, 2).filename(), "long.2.db");
+  const auto rec = Recording::open(file);
+  EXPECT_EQ(rec.parts().size(), parts);
+  EXPECT_EQ(rec.topic("mario", "pose").samples, 6000u);
+  const auto poses = rec.read<bus::Pose>("mario", "pose");
+  ASSERT_EQ(poses.size(), 6000u);
+  for (std::uint32_t k = 0; k < 6000; ++k) ASSERT_EQ(poses[k].msg.seq, k);
+  // Each part stands on its own.
+  const auto second = Recording::open(part_path(file, parts - 1));
+  EXPECT_EQ(second.meta("part"), std::to_string(parts - 1));
+  EXPECT_EQ(second.meta("mode"), "realtime");
+  EXPECT_GT(second.topic("mario", "pose").samples, 0u);
+}
+
+TEST_F(RecordingTest, SplitsByDuration) {
+  const fs::path file = dir_ / "timed.db";
+  WriterOptions o;
+  o.split_s = 0.15;
+  o.commit_period_s = 0.05;
+  RecordingWriter w(file, {}, o);
+  const auto id = w.add_topic(topic_spec<bus::Pose>("mario", "pose", "state"));
+  for (std::uint32_t k = 0; k < 50; ++k) {
+    w.append_message(id, k, pose(k));
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  w.close();
+  EXPECT_GE(w.parts().size(), 2u);
+  EXPECT_EQ(Recording::open(file).read<bus::Pose>("mario", "pose").size(), 50u);
+}
+
+TEST_F(RecordingTest, SigkillLosesAtMostTheLastSecond) {
+  const fs::path file = dir_ / "killed.db";
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    // The child records forever (1 kHz), stamping each sample with the time it was appended.
+    RecordingWriter w(file, {{"mode", "realtime"}});
+    const auto id = w.add_topic(topic_spec<bus::Pose>("mario", "pose", "state"));
+    for (std::uint32_t k = 0;; ++k) {
+      w.append_message(id, now_ns(), pose(k));
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const std::int64_t killed_at = now_ns();
+  ASSERT_EQ(::kill(child, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  const auto rec = Recording::open(file);  // no repair step
+  EXPECT_EQ(rec.meta("end_time"), "");     // it did not end cleanly
+  const auto poses = rec.read<bus::Pose>("mario", "pose");
+  ASSERT_GT(poses.size(), 100u);
+  EXPECT_GE(poses.back().recv_ns, killed_at - 1'000'000'000) << "lost more than the last second";
+  for (std::size_t k = 0; k < poses.size(); ++k) ASSERT_EQ(poses[k].msg.seq, k);
+}
+
+TEST_F(RecordingTest, BadInputIsNamed) {
+  auto expect_error = [](const fs::path& p, const std::string& part) {
+    try {
+      (void)Recording::open(p);
+      ADD_FAILURE() << p << " opened";
+    } catch (const RecordingError& e) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(p.filename().string()), std::string::npos) << e.what();
+    }
+  };
+  expect_error(dir_ / "missing.db", "no such recording");
+  { std::ofstream(dir_ / "text.db") << "time,x,y\n0,1,2\n"; }
+  expect_error(dir_ / "text.db", "not an SQLite file");
+  {
+    RecordingWriter w(dir_ / "good.db", {});
+    const auto id = w.add_topic(topic_spec<bus::Pose>("mario", "pose", "state"));
+    for (std::uint32_t k = 0; k < 3000; ++k) w.append_message(id, k, pose(k));
+  }
+  const auto good = Recording::open(dir_ / "good.db");
+  try {
+    (void)good.read<bus::Pose>("mario", "odometry");
+    ADD_FAILURE() << "an unknown topic must be refused";
+  } catch (const RecordingError& e) {
+    EXPECT_NE(std::string(e.what()).find("no topic mario/odometry; recorded: mario/pose"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW((void)good.read<bus::GroundTruth>("mario", "pose"), RecordingError);
+  fs::copy_file(dir_ / "good.db", dir_ / "truncated.db");
+  fs::resize_file(dir_ / "truncated.db", fs::file_size(dir_ / "good.db") / 2);
+  expect_error(dir_ / "truncated.db", "truncated");
+  try {
+    RecordingWriter again(dir_ / "good.db", {});
+    ADD_FAILURE() << "an existing recording must not be overwritten";
+  } catch (const RecordingError& e) {
+    EXPECT_NE(std::string(e.what()).find("already exists"), std::string::npos) << e.what();
+  }
+  WriterOptions bad;
+  bad.commit_period_s = std::nan("");
+  EXPECT_THROW(RecordingWriter(dir_ / "x.db", {}, bad), std::invalid_argument);
+}
+
+TEST_F(RecordingTest, ExportsCsvPerTopic) {
+  const fs::path file = dir_ / "e.db";
+  {
+    RecordingWriter w(file, {{"profile", "ideal"}});
+    const auto id = w.add_topic(topic_spec<bus::Pose>("mario", "pose", "state"));
+    for (std::uint32_t k = 0; k < 3; ++k) w.append_message(id, 10 + k, pose(k));
+  }
+  const auto files = export_csv(Recording::open(file), dir_ / "csv");
+  ASSERT_EQ(files.size(), 2u);
+  std::ifstream f(dir_ / "csv" / "mario" / "pose.csv");
+  std::string header, row0;
+  std::getline(f, header);
+  std::getline(f, row0);
+  EXPECT_EQ(header, "recv_ns,robot,seq,stamp_ns,x,y,theta,v,omega");
+  EXPECT_EQ(row0, "10,mario,0,0,0,0,1,0,0");
+  EXPECT_THROW(export_csv(Recording::open(file), dir_ / "csv2", {"mario/wheels"}), RecordingError);
+}
+
+}  // namespace
+}  // namespace wmr::telemetry

@@ -37,11 +37,13 @@ class RobotServer {
         ts_(ctx.run_config.period_s),
         executor_(ctx.run_config.command_path, ts_),
         task_(*ctx.participant, topic(bus::topics::kTask), bus::qos::kCommand),
-        clock_(*ctx.participant, topic(bus::topics::kClock), bus::qos::kCommand),
-        pose_(*ctx.participant, topic(bus::topics::kPose), bus::qos::kState),
-        reference_(*ctx.participant, topic(bus::topics::kReference), bus::qos::kState),
+        clock_(*ctx.participant, topic(bus::topics::kClock), ctx.qos(bus::topics::kClock)),
+        pose_(*ctx.participant, topic(bus::topics::kPose), ctx.qos(bus::topics::kPose)),
+        reference_(*ctx.participant, topic(bus::topics::kReference),
+                   ctx.qos(bus::topics::kReference)),
         wheel_cmd_(*ctx.participant, topic(bus::topics::kWheelCmd), ctx.link_qos()),
-        control_state_(*ctx.participant, topic(bus::topics::kControlState), bus::qos::kTelemetry),
+        control_state_(*ctx.participant, topic(bus::topics::kControlState),
+                       ctx.qos(bus::topics::kControlState)),
         status_(*ctx.participant, topic(bus::topics::kTaskStatus), bus::qos::kCommand),
         last_pose_(o.initial_pose) {}
 

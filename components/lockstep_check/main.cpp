@@ -63,10 +63,10 @@ int run(component::Context& ctx, const Options& o) {
   auto& p = *ctx.participant;
   bus::Writer<bus::Task> tasks(p, ctx.topic(bus::topics::kTask), bus::qos::kCommand);
   bus::Reader<bus::TaskStatus> status(p, ctx.topic(bus::topics::kTaskStatus), bus::qos::kCommand);
-  bus::Reader<bus::Pose> poses(p, ctx.topic(bus::topics::kPose), bus::qos::kTelemetry);
+  bus::Reader<bus::Pose> poses(p, ctx.topic(bus::topics::kPose), ctx.qos(bus::topics::kPose));
   bus::Reader<bus::GroundTruth> truths(p, ctx.topic(bus::topics::kGroundTruth),
-                                       bus::qos::kTelemetry);
-  bus::Reader<bus::Clock> clocks(p, ctx.topic(bus::topics::kClock), bus::qos::kCommand);
+                                       ctx.qos(bus::topics::kGroundTruth));
+  bus::Reader<bus::Clock> clocks(p, ctx.topic(bus::topics::kClock), ctx.qos(bus::topics::kClock));
 
   const auto n = static_cast<std::uint32_t>(plan.steps.size());
   auto header = [&](std::uint32_t i, std::uint32_t start) {

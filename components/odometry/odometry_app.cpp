@@ -14,7 +14,8 @@ int run(component::Context& ctx, const OdometryOptions& options) {
   odometry::Odometry odometry(ctx.run_config.odometry);
   bus::Reader<bus::EncoderSample> encoders(*ctx.participant, ctx.topic(bus::topics::kEncoders),
                                            ctx.link_qos());
-  bus::Writer<bus::Pose> pose(*ctx.participant, ctx.topic(bus::topics::kPose), bus::qos::kState);
+  bus::Writer<bus::Pose> pose(*ctx.participant, ctx.topic(bus::topics::kPose),
+                              ctx.qos(bus::topics::kPose));
   // Lockstep stamps lie on the emulator's inner grid: convert them back to its exact doubles.
   const double tick_s =
       ctx.options.mode == component::Mode::kLockstep ? ctx.run_config.robot.inner_period_s : 0.0;

@@ -25,9 +25,9 @@ struct Step {
 int run(component::Context& ctx) {
   bus::Reader<bus::Task> tasks(*ctx.participant, ctx.topic(bus::topics::kTask), bus::qos::kCommand);
   bus::Reader<bus::Clock> clocks(*ctx.participant, ctx.topic(bus::topics::kClock),
-                                 bus::qos::kCommand);
+                                 ctx.qos(bus::topics::kClock));
   bus::Writer<bus::ReferenceSample> reference(*ctx.participant, ctx.topic(bus::topics::kReference),
-                                              bus::qos::kState);
+                                              ctx.qos(bus::topics::kReference));
   const double ts = ctx.run_config.period_s;
 
   std::map<std::uint32_t, Step> steps;   // by start_period

@@ -26,9 +26,10 @@ class RobotApp {
       : ctx_(ctx),
         options_(o),
         core_(sim::robot_config(ctx.run_config), o.initial_pose),
-        clock_(*ctx.participant, ctx.topic(bus::topics::kClock), bus::qos::kCommand),
+        clock_(*ctx.participant, ctx.topic(bus::topics::kClock), ctx.qos(bus::topics::kClock)),
         encoders_(*ctx.participant, ctx.topic(bus::topics::kEncoders), ctx.link_qos()),
-        truth_(*ctx.participant, ctx.topic(bus::topics::kGroundTruth), bus::qos::kTelemetry),
+        truth_(*ctx.participant, ctx.topic(bus::topics::kGroundTruth),
+               ctx.qos(bus::topics::kGroundTruth)),
         wheel_cmd_(*ctx.participant, ctx.topic(bus::topics::kWheelCmd), ctx.link_qos()),
         task_(*ctx.participant, ctx.topic(bus::topics::kTask), bus::qos::kCommand) {}
 

@@ -64,12 +64,12 @@ profiles:
     lifespan_ms: infinite
     liveliness: automatic
     lease_ms: infinite
-  # Reliable, keep last 64, volatile, no deadline or lifespan: wheel_cmd and encoders in lockstep
-  # mode, where a lost sample would stall the handshake (the radio is modelled in the emulator).
+  # Reliable, keep all, volatile, no deadline or lifespan: every per-period topic in lockstep mode.
+  # Nothing is dropped (a lost command stalls the handshake, a lost sample leaves the recording
+  # incomplete); a slow reader slows the run instead. The radio is modelled in the emulator.
   lockstep:
     reliability: reliable
-    history: keep_last
-    depth: 64
+    history: keep_all
     durability: volatile
     deadline_ms: infinite
     lifespan_ms: infinite

@@ -124,15 +124,26 @@
       </qos>
     </data_writer>
 
-    <!-- lockstep: reliable, keep last 64, volatile, no deadline or lifespan: wheel_cmd and
-         encoders in lockstep mode, where a lost sample would stall the handshake (the radio's
-         losses are modelled inside the robot emulator). -->
+    <!-- lockstep: reliable, keep all, volatile, no deadline or lifespan: every per-period topic
+         in lockstep mode (wheel_cmd, encoders, clock, pose, reference, control_state,
+         ground_truth). Nothing is ever dropped: a lost command would stall the handshake, a
+         lost sample would leave the recording incomplete; a slow reader slows the run instead
+         (the writer blocks on a full history). The radio's losses are modelled in the emulator. -->
     <data_writer profile_name="lockstep">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>20000</max_samples>
+          <max_instances>10</max_instances>
+          <max_samples_per_instance>2000</max_samples_per_instance>
+          <allocated_samples>100</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
-        <reliability><kind>RELIABLE</kind></reliability>
+        <reliability>
+          <kind>RELIABLE</kind>
+          <max_blocking_time><sec>10</sec><nanosec>0</nanosec></max_blocking_time>
+        </reliability>
         <durability><kind>VOLATILE</kind></durability>
         <deadline>
           <period><sec>DURATION_INFINITY</sec><nanosec>DURATION_INFINITY</nanosec></period>
@@ -145,6 +156,9 @@
           <lease_duration><sec>DURATION_INFINITY</sec><nanosec>DURATION_INFINITY</nanosec></lease_duration>
         </liveliness>
       </qos>
+      <times>
+        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
 
     <!-- radio (reader side) -->
@@ -254,12 +268,10 @@
       </qos>
     </data_reader>
 
-    <!-- lockstep (reader side): reliable, keep last 64, volatile, no deadline or lifespan: wheel_cmd and
-         encoders in lockstep mode, where a lost sample would stall the handshake (the radio's
-         losses are modelled inside the robot emulator). -->
+    <!-- lockstep (reader side): reliable, keep all, volatile, no deadline or lifespan. -->
     <data_reader profile_name="lockstep">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <historyQos><kind>KEEP_ALL</kind></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

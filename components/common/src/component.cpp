@@ -99,8 +99,18 @@ std::string Context::topic(std::string_view suffix) const {
   return bus::topic_name(options.robot, suffix);
 }
 
+std::string_view Context::qos(std::string_view suffix) const {
+  for (const auto& info : bus::kTopicTable) {
+    if (info.suffix != suffix) continue;
+    const bool per_period =
+        info.kind != bus::MessageKind::kTask && info.kind != bus::MessageKind::kTaskStatus;
+    return options.mode == Mode::kLockstep && per_period ? bus::qos::kLockstep : info.profile;
+  }
+  throw std::invalid_argument("no topic '" + std::string(suffix) + "' in the topic table");
+}
+
 std::string_view Context::link_qos() const {
-  return options.mode == Mode::kLockstep ? bus::qos::kLockstep : bus::qos::kRadio;
+  return qos(bus::topics::kWheelCmd);
 }
 
 std::shared_ptr<bus::Participant> make_participant(const CommonOptions& o, std::string_view name) {

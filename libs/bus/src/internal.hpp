@@ -223,31 +223,6 @@ class DataHandlerSlot {
   std::function<void()> handler_;
 };
 
-/// Calls f.template operator()<T>() with the message type T of `kind` (the backends build their
-/// typed endpoints with it).
-template <class F>
-auto dispatch(MessageKind kind, F&& f) {
-  switch (kind) {
-    case MessageKind::kWheelCommand:
-      return f.template operator()<WheelCommand>();
-    case MessageKind::kEncoderSample:
-      return f.template operator()<EncoderSample>();
-    case MessageKind::kPose:
-      return f.template operator()<Pose>();
-    case MessageKind::kGroundTruth:
-      return f.template operator()<GroundTruth>();
-    case MessageKind::kReferenceSample:
-      return f.template operator()<ReferenceSample>();
-    case MessageKind::kControlState:
-      return f.template operator()<ControlState>();
-    case MessageKind::kTask:
-      return f.template operator()<Task>();
-    case MessageKind::kTaskStatus:
-      return f.template operator()<TaskStatus>();
-    case MessageKind::kClock:
-      return f.template operator()<Clock>();
-  }
-  throw std::invalid_argument("unknown message kind");
-}
+using bus::dispatch;  // messages.hpp
 
 }  // namespace wmr::bus::internal

@@ -10,6 +10,7 @@
 /// `kKeys` (documentation; the IDL is the source of truth).
 
 #include <cstdint>
+#include <stdexcept>
 #include <string_view>
 #include <tuple>
 #include <vector>
@@ -374,5 +375,32 @@ constexpr auto fields_of(const Clock*) {
 
 std::string_view to_string(TaskKind k) noexcept;
 std::string_view to_string(TaskState s) noexcept;
+
+/// Calls f.template operator()<T>() with the message type T of `kind` (the backends build their
+/// typed endpoints with it, the recorder its typed readers).
+template <class F>
+auto dispatch(MessageKind kind, F&& f) {
+  switch (kind) {
+    case MessageKind::kWheelCommand:
+      return f.template operator()<WheelCommand>();
+    case MessageKind::kEncoderSample:
+      return f.template operator()<EncoderSample>();
+    case MessageKind::kPose:
+      return f.template operator()<Pose>();
+    case MessageKind::kGroundTruth:
+      return f.template operator()<GroundTruth>();
+    case MessageKind::kReferenceSample:
+      return f.template operator()<ReferenceSample>();
+    case MessageKind::kControlState:
+      return f.template operator()<ControlState>();
+    case MessageKind::kTask:
+      return f.template operator()<Task>();
+    case MessageKind::kTaskStatus:
+      return f.template operator()<TaskStatus>();
+    case MessageKind::kClock:
+      return f.template operator()<Clock>();
+  }
+  throw std::invalid_argument("unknown message kind");
+}
 
 }  // namespace wmr::bus

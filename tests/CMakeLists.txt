@@ -1,10 +1,11 @@
 # Multi-process system tests (label "system"): the six processes of components/ launched by
 # wmr-run (tools/run) and wmr-launch (tools/launch), checked against the in-process simulator.
-# Scripts in system/; each test has its own DDS domain id, 200..231 (components/lockstep_check has
-# 120..129, libs/bus 1..109, wmr-run picks free ones in 150..199), and removes the Fast DDS
+# Scripts in system/; each test has its own DDS domain id: wmr-run picks a free one in 150..199,
+# fixed ones are 200..231 (components/lockstep_check has 120..129, libs/bus 1..109); each test
+# removes the Fast DDS
 # /dev/shm files its processes would leave (failing if there were any).
 set(WMR_SYSTEM_TARGETS wmr-sim wmr-run wmr-launch wmr-robot wmr-odometry wmr-planner wmr-controller
-                       wmr-supervisor wmr-recorder)
+                       wmr-supervisor wmr-recorder wmr-recording wmr-replay)
 foreach(t IN LISTS WMR_SYSTEM_TARGETS)
   if(NOT TARGET ${t})
     message(STATUS "tests/: ${t} is not built here; no system tests")
@@ -17,19 +18,14 @@ set(WMR_SYS ${CMAKE_CURRENT_SOURCE_DIR}/system)
 set(WMR_TASKS ${PROJECT_SOURCE_DIR}/deploy/tasks)
 set(WMR_SYSTEM_DOMAIN 200)
 
-# wmr_system_test(NAME TIMEOUT_S EXPECTED_EXIT TASK PROFILE [wmr-run options...]): wmr-run in
-# lockstep gives the JSON of wmr-sim --task, every number equal.
+# wmr_run_equals_sim(NAME TIMEOUT_S EXPECTED_EXIT TASK PROFILE [wmr-run options...]): wmr-run in
+# lockstep gives the JSON of wmr-sim --task, every number equal. wmr-run picks its own free
+# domain in 150..199 (held by a lock file for the run), so these never collide under ctest -j.
 function(wmr_run_equals_sim name timeout expect task profile)
-  if(WMR_SYSTEM_DOMAIN GREATER 231)
-    message(FATAL_ERROR "tests/: out of DDS domain ids (200..231)")
-  endif()
   add_test(NAME system.${name}
-           COMMAND ${WMR_SYS}/run_equals_sim.sh ${WMR_BIN} ${WMR_SYSTEM_DOMAIN} ${task} ${profile}
-                   ${expect} ${ARGN}
+           COMMAND ${WMR_SYS}/run_equals_sim.sh ${WMR_BIN} auto ${task} ${profile} ${expect} ${ARGN}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(system.${name} PROPERTIES LABELS "system" TIMEOUT ${timeout})
-  math(EXPR next "${WMR_SYSTEM_DOMAIN} + 1")
-  set(WMR_SYSTEM_DOMAIN ${next} PARENT_SCOPE)
 endfunction()
 
 # Every shipped task file, both profiles. forward_parking_smooth_tv times out by design (200 s of
@@ -72,6 +68,16 @@ wmr_run_equals_sim(run_equals_sim.refused_start.ideal 60 1 ${WMR_SYS}/tasks/refu
                    ideal)
 set_tests_properties(system.run_equals_sim.refused_start.ideal PROPERTIES
                      ENVIRONMENT WMR_TRUNCATED_ERRORS=1)
+
+# Recordings: a lockstep recording has every sample (row counts = published, no seq gap); info,
+# CSV export; replay on another domain re-recorded gives the same rows; bad input refused.
+add_test(NAME system.recording.complete_export_replay
+         COMMAND ${WMR_SYS}/recording.sh ${WMR_BIN} ${WMR_SYSTEM_DOMAIN}
+                 ${WMR_TASKS}/parallel_parking_dfl.yaml
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(system.recording.complete_export_replay PROPERTIES LABELS "system;telemetry"
+                     TIMEOUT 90)
+math(EXPR WMR_SYSTEM_DOMAIN "${WMR_SYSTEM_DOMAIN} + 1")
 
 # Exit codes for a malformed task file (2, file:line, nothing started).
 add_test(NAME system.exit_codes.malformed_task

@@ -1,52 +1,63 @@
-// wmr-recorder: records every topic of the robot(s) into DIR (docs/COMPONENTS.md).
+// wmr-recorder: records every topic of the robot(s) into one recording (docs/TELEMETRY.md).
 //
-//   wmr-recorder --out DIR [--topics a,b] [--task-file FILE] [common options]
+//   wmr-recorder --out FILE.db [--topics NAME|PATTERN,...] [--split-mb N] [--split-s S]
+//                [--task-file FILE] [--deployment FILE] [common options]
 //
-// In: every topic of kTopicTable for each --robot. Out: DIR/<robot>/<topic>.csv (header line of
-// field names, one line per sample, exact doubles: csv_format.hpp) and DIR/metadata.json
-// (backend, mode, profile, seed, settings, task file, git revision, start and end time, per topic
-// its type, QoS, fields, sample count and seq gaps).
+// In: every topic of kTopicTable for each --robot (or those --topics names: a suffix such as
+// `pose`, `robot/suffix`, or a glob such as `control_*`). Out: FILE.db, SQLite in WAL mode, one
+// table per topic, a metadata table (backend, mode, profile, seed, settings, limits, task file and
+// its text, the steps' laws and gains, git revision, start and end time) and per topic its
+// sample count and seq gaps. Committed every 200 ms: killed, it loses at most that.
 //
-// Files are flushed every 250 ms. SIGINT/SIGTERM: it keeps reading until the run's last period
-// is in (when an idle task said which that is) or nothing came for 200 ms (at most 1 s), then
-// flushes, writes the metadata and prints the seq gaps per topic.
+// SIGINT/SIGTERM: it keeps reading until the run's last period is in (when an idle task said
+// which that is) or nothing came for 200 ms (at most 1 s), then commits, writes the end time and
+// prints the seq gaps per topic.
 //
 // Lockstep: the clock readers are created last, once every other reader has matched a writer
 // (or --match-timeout-s passed) and --settle-s more has passed (so that the writers have matched
 // the readers too), so that a robot waiting for its clock readers starts only when the recorder
-// gets the other processes' samples from the first period on.
+// gets the other processes' samples from the first period on. Every per-period topic is then
+// reliable keep-all (Context::qos): the recording has every sample.
 
+#include <fnmatch.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
 
-#include "csv_format.hpp"
 #include "wmr/bus/bus.hpp"
 #include "wmr/component/component.hpp"
+#include "wmr/config/task_file.hpp"
+#include "wmr/telemetry/writer.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 namespace bus = wmr::bus;
+namespace telemetry = wmr::telemetry;
 using SteadyClock = std::chrono::steady_clock;
 
 struct Options {
-  std::string out_dir;
+  std::string out;
   std::vector<std::string> topics;
   std::string task_file;
+  std::string deployment;
+  double split_mb = 0.0;
+  double split_s = 0.0;
   double match_timeout_s = 10.0;
   double settle_s = 0.3;
 };
@@ -57,96 +68,35 @@ struct EndTracker {
   std::atomic<std::int64_t> truth_seq{-1};     ///< newest ground_truth seq
 };
 
+/// One recorded topic: a reader whose samples go into the recording.
 class TopicRecorder {
  public:
   virtual ~TopicRecorder() = default;
   virtual void close_reader() = 0;
   [[nodiscard]] virtual std::int32_t matched() const = 0;
+  [[nodiscard]] std::int64_t last_sample_ns() const { return last_sample_ns_.load(); }
 
-  std::string robot;
-  std::string suffix;
-  std::string type;
-  std::string qos;
-  fs::path file;
-  std::vector<std::string> fields;
-
-  /// Writes what the callbacks buffered. Returns the number of bytes written.
-  std::size_t flush() {
-    std::string chunk;
-    {
-      std::lock_guard lock(mutex_);
-      chunk.swap(buffer_);
-    }
-    if (!chunk.empty()) std::fwrite(chunk.data(), 1, chunk.size(), out_);
-    std::fflush(out_);
-    return chunk.size();
-  }
-  void open() {
-    fs::create_directories(file.parent_path());
-    out_ = std::fopen(file.c_str(), "w");
-    if (out_ == nullptr) throw std::runtime_error("cannot write " + file.string());
-    const std::string header = wmr::recorder::csv_header(fields);
-    std::fwrite(header.data(), 1, header.size(), out_);
-  }
-  void close_file() {
-    if (out_ != nullptr) std::fclose(out_);
-    out_ = nullptr;
-  }
-  [[nodiscard]] std::uint64_t samples() const {
-    std::lock_guard lock(mutex_);
-    return samples_;
-  }
-  [[nodiscard]] std::uint64_t gaps() const {
-    std::lock_guard lock(mutex_);
-    return gaps_;
-  }
-  [[nodiscard]] std::uint64_t out_of_order() const {
-    std::lock_guard lock(mutex_);
-    return out_of_order_;
-  }
+  std::string name;  ///< robot/suffix
+  std::size_t id = 0;
 
  protected:
-  void add(std::string row, std::optional<std::uint32_t> seq) {
-    std::lock_guard lock(mutex_);
-    buffer_ += row;
-    ++samples_;
-    if (seq) {
-      if (last_seq_) {
-        if (*seq > *last_seq_ + 1) gaps_ += *seq - *last_seq_ - 1;
-        if (*seq <= *last_seq_) ++out_of_order_;
-      }
-      if (!last_seq_ || *seq > *last_seq_) last_seq_ = seq;
-    }
-    last_sample_ = SteadyClock::now();
-  }
-
- public:
-  mutable std::mutex mutex_;
-  SteadyClock::time_point last_sample_{};
-
- private:
-  std::string buffer_;
-  std::FILE* out_ = nullptr;
-  std::uint64_t samples_ = 0;
-  std::uint64_t gaps_ = 0;
-  std::uint64_t out_of_order_ = 0;
-  std::optional<std::uint32_t> last_seq_;
+  std::atomic<std::int64_t> last_sample_ns_{0};  ///< steady clock
 };
+
+std::int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(SteadyClock::now().time_since_epoch())
+      .count();
+}
 
 template <bus::Message T>
 class TypedRecorder final : public TopicRecorder {
  public:
-  TypedRecorder(bus::Participant& p, const std::string& robot_name, std::string_view topic_suffix,
-                std::string_view qos_profile, const fs::path& dir, EndTracker& end)
-      : end_(end) {
-    robot = robot_name;
-    suffix = std::string(topic_suffix);
-    type = std::string(T::kTypeName);
-    qos = std::string(qos_profile);
-    file = dir / robot / (suffix + ".csv");
-    fields = wmr::recorder::field_names<T>();
-    open();
-    reader_.emplace(p, bus::topic_name(robot, suffix), qos_profile);
+  TypedRecorder(bus::Participant& p, telemetry::RecordingWriter& out, const std::string& robot,
+                std::string_view suffix, std::string_view qos, EndTracker& end)
+      : out_(out), end_(end) {
+    name = robot + "/" + std::string(suffix);
+    id = out.add_topic(telemetry::topic_spec<T>(robot, std::string(suffix), std::string(qos)));
+    reader_.emplace(p, bus::topic_name(robot, suffix), qos);
     reader_->on_data([this](const T& m, const bus::SampleInfo&) { on_sample(m); });
   }
   ~TypedRecorder() override { close_reader(); }
@@ -155,8 +105,7 @@ class TypedRecorder final : public TopicRecorder {
 
  private:
   void on_sample(const T& m) {
-    std::optional<std::uint32_t> seq;
-    if constexpr (requires { m.seq; }) seq = m.seq;
+    out_.append_message(id, telemetry::now_ns(), m);
     if constexpr (std::is_same_v<T, bus::GroundTruth>) {
       end_.truth_seq.store(static_cast<std::int64_t>(m.seq));
     }
@@ -165,62 +114,31 @@ class TypedRecorder final : public TopicRecorder {
         end_.final_period.store(static_cast<std::int64_t>(m.start_period) - 1);
       }
     }
-    add(wmr::recorder::csv_row(m), seq);
+    last_sample_ns_.store(steady_ns());
   }
 
+  telemetry::RecordingWriter& out_;
   EndTracker& end_;
   std::optional<bus::Reader<T>> reader_;
 };
 
-std::unique_ptr<TopicRecorder> make_recorder(bus::Participant& p, const std::string& robot,
-                                             const bus::TopicInfo& info, std::string_view qos,
-                                             const fs::path& dir, EndTracker& end) {
-  using K = bus::MessageKind;
-  switch (info.kind) {
-    case K::kWheelCommand:
-      return std::make_unique<TypedRecorder<bus::WheelCommand>>(p, robot, info.suffix, qos, dir,
-                                                                end);
-    case K::kEncoderSample:
-      return std::make_unique<TypedRecorder<bus::EncoderSample>>(p, robot, info.suffix, qos, dir,
-                                                                 end);
-    case K::kPose:
-      return std::make_unique<TypedRecorder<bus::Pose>>(p, robot, info.suffix, qos, dir, end);
-    case K::kGroundTruth:
-      return std::make_unique<TypedRecorder<bus::GroundTruth>>(p, robot, info.suffix, qos, dir,
-                                                               end);
-    case K::kReferenceSample:
-      return std::make_unique<TypedRecorder<bus::ReferenceSample>>(p, robot, info.suffix, qos, dir,
-                                                                   end);
-    case K::kControlState:
-      return std::make_unique<TypedRecorder<bus::ControlState>>(p, robot, info.suffix, qos, dir,
-                                                                end);
-    case K::kTask:
-      return std::make_unique<TypedRecorder<bus::Task>>(p, robot, info.suffix, qos, dir, end);
-    case K::kTaskStatus:
-      return std::make_unique<TypedRecorder<bus::TaskStatus>>(p, robot, info.suffix, qos, dir, end);
-    case K::kClock:
-      return std::make_unique<TypedRecorder<bus::Clock>>(p, robot, info.suffix, qos, dir, end);
-  }
-  throw std::logic_error("unknown message kind");
+std::unique_ptr<TopicRecorder> make_recorder(bus::Participant& p, telemetry::RecordingWriter& out,
+                                             const std::string& robot, const bus::TopicInfo& info,
+                                             std::string_view qos, EndTracker& end) {
+  return bus::dispatch(info.kind, [&]<class T>() -> std::unique_ptr<TopicRecorder> {
+    return std::make_unique<TypedRecorder<T>>(p, out, robot, info.suffix, qos, end);
+  });
 }
 
-/// The reader QoS that matches the writers of a topic and loses nothing: `command` (transient
-/// local: a late recorder still gets the tasks) for task, task_status and clock; the link profile
-/// for wheel_cmd and encoders (reliable `lockstep` in lockstep, best-effort `radio` in real
-/// time); `telemetry` (reliable, deep) for the rest, also for the keep-last-1 `state` topics.
+/// The reader QoS that matches a topic's writers and loses nothing: in lockstep the topic's own
+/// (reliable keep-all `lockstep`, `command` for task and task_status). In real time `command`
+/// (transient local: a late recorder still gets the tasks) for task, task_status and clock, the
+/// best-effort `radio` for wheel_cmd and encoders, and `telemetry` (reliable, deep) for the rest,
+/// also for the keep-last-1 `state` topics.
 std::string_view reader_qos(const bus::TopicInfo& info, const wmr::component::Context& ctx) {
-  if (info.profile == bus::qos::kCommand) return bus::qos::kCommand;
-  if (info.profile == bus::qos::kRadio) return ctx.link_qos();
+  if (ctx.options.mode == wmr::component::Mode::kLockstep) return ctx.qos(info.suffix);
+  if (info.profile == bus::qos::kCommand || info.profile == bus::qos::kRadio) return info.profile;
   return bus::qos::kTelemetry;
-}
-
-std::string utc_now() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
 }
 
 std::string git_revision() {
@@ -240,73 +158,116 @@ std::string git_revision() {
 #endif
 }
 
-void write_metadata(const fs::path& dir, const wmr::component::Context& ctx, const Options& o,
-                    const std::vector<std::unique_ptr<TopicRecorder>>& recs,
-                    const std::string& start, const std::string& end, const std::string& rev) {
-  nlohmann::json topics = nlohmann::json::array();
-  for (const auto& r : recs) {
-    topics.push_back({{"robot", r->robot},
-                      {"topic", r->suffix},
-                      {"type", r->type},
-                      {"qos", r->qos},
-                      {"file", fs::relative(r->file, dir).string()},
-                      {"fields", r->fields},
-                      {"samples", r->samples()},
-                      {"seq_gaps", r->gaps()},
-                      {"out_of_order", r->out_of_order()}});
+/// Whether topic `robot/suffix` is chosen by `--topics` (empty: all).
+bool chosen(const std::vector<std::string>& patterns, const std::string& robot,
+            std::string_view suffix) {
+  if (patterns.empty()) return true;
+  const std::string s(suffix);
+  const std::string full = robot + "/" + s;
+  return std::any_of(patterns.begin(), patterns.end(), [&](const std::string& p) {
+    return ::fnmatch(p.c_str(), s.c_str(), 0) == 0 || ::fnmatch(p.c_str(), full.c_str(), 0) == 0;
+  });
+}
+
+std::string step_kind(wmr::task::StepKind k) {
+  switch (k) {
+    case wmr::task::StepKind::kTrack:
+      return "track";
+    case wmr::task::StepKind::kPosture:
+      return "posture";
+    case wmr::task::StepKind::kWait:
+      return "wait";
   }
+  return "?";
+}
+
+/// The recording's metadata (docs/TELEMETRY.md).
+std::map<std::string, std::string> metadata(const wmr::component::Context& ctx, const Options& o) {
   const auto& c = ctx.options;
-  nlohmann::json meta = {{"format", "wmr-recording-csv/1"},
-                         {"backend", std::string(ctx.participant->backend())},
-                         {"domain", ctx.participant->domain_id()},
-                         {"mode", std::string(wmr::component::to_string(c.mode))},
-                         {"profile", c.profile},
-                         {"seed", c.seed},
-                         {"sets", c.sets},
-                         {"period_s", ctx.run_config.period_s},
-                         {"robots", c.robots},
-                         {"task_file", o.task_file},
-                         {"git_revision", rev},
-                         {"start_time", start},
-                         {"end_time", end},
-                         {"topics", topics}};
-  const fs::path tmp = dir / "metadata.json.tmp";
-  {
-    std::FILE* f = std::fopen(tmp.c_str(), "w");
-    if (f == nullptr) throw std::runtime_error("cannot write " + tmp.string());
-    const std::string text = meta.dump(2) + "\n";
-    std::fwrite(text.data(), 1, text.size(), f);
-    std::fclose(f);
+  const auto& limits = ctx.run_config.command_path.limits;
+  std::map<std::string, std::string> m = {
+      {"backend", std::string(ctx.participant->backend())},
+      {"domain", std::to_string(ctx.participant->domain_id())},
+      {"mode", std::string(wmr::component::to_string(c.mode))},
+      {"profile", c.profile},
+      {"seed", std::to_string(c.seed)},
+      {"sets", nlohmann::json(c.sets).dump()},
+      {"period_s", nlohmann::json(ctx.run_config.period_s).dump()},
+      {"v_max", nlohmann::json(limits.v_max_mps).dump()},
+      {"omega_max", nlohmann::json(limits.omega_max_radps).dump()},
+      {"robots", nlohmann::json(c.robots).dump()},
+      {"deployment", o.deployment},
+      {"task_file", o.task_file},
+      {"task_yaml", ""},
+      {"laws", "[]"},
+      {"git_revision", git_revision()}};
+  if (!o.task_file.empty()) {
+    std::ifstream f(o.task_file);
+    if (!f) throw std::invalid_argument("--task-file " + o.task_file + ": cannot read it");
+    std::ostringstream text;
+    text << f.rdbuf();
+    m["task_yaml"] = text.str();
+    const auto plan = wmr::config::load_task_file(o.task_file);
+    nlohmann::json laws = nlohmann::json::array();
+    for (const auto& step : plan.steps) {
+      nlohmann::json params = nlohmann::json::object();
+      for (const auto& [k, v] : step.task.params) params[k] = v;
+      laws.push_back({{"label", step.label},
+                      {"kind", step_kind(step.kind)},
+                      {"law", step.task.law},
+                      {"params", params}});
+    }
+    m["laws"] = laws.dump();
   }
-  fs::rename(tmp, dir / "metadata.json");
+  return m;
+}
+
+/// --out FILE.db, or --out DIR/ (or an existing folder): DIR/<deployment or "run">-<UTC time>.db,
+/// so that a deployment can be launched again without overwriting its last recording.
+fs::path recording_path(const Options& o) {
+  const fs::path out(o.out);
+  if (o.out.empty()) throw std::invalid_argument("--out: expected FILE.db or DIR/");
+  if (o.out.back() != '/' && !fs::is_directory(out)) return out;
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", &tm);
+  const std::string name = o.deployment.empty() ? "run" : fs::path(o.deployment).stem().string();
+  return out / (name + "-" + stamp + ".db");
 }
 
 int record(wmr::component::Context& ctx, const Options& o) {
-  const fs::path dir(o.out_dir);
-  fs::create_directories(dir);
-  std::set<std::string> wanted(o.topics.begin(), o.topics.end());
-  for (const auto& t : wanted) {
+  for (const auto& t : o.topics) {
     bool known = false;
-    for (const auto& info : bus::kTopicTable) known = known || info.suffix == t;
+    for (const auto& robot : ctx.options.robots) {
+      for (const auto& info : bus::kTopicTable) known = known || chosen({t}, robot, info.suffix);
+    }
     if (!known) {
       std::string list;
       for (const auto& info : bus::kTopicTable)
         list += (list.empty() ? "" : ", ") + std::string(info.suffix);
-      throw std::invalid_argument("--topics: unknown topic '" + t + "'; expected some of: " + list);
+      throw std::invalid_argument("--topics: '" + t +
+                                  "' matches no topic; expected names or patterns of: " + list);
     }
   }
+  telemetry::WriterOptions wo;
+  if (!(std::isfinite(o.split_mb) && o.split_mb >= 0.0)) {
+    throw std::invalid_argument("--split-mb " + std::to_string(o.split_mb) + ": expected ≥ 0");
+  }
+  wo.split_bytes = static_cast<std::uint64_t>(o.split_mb * 1024.0 * 1024.0);
+  wo.split_s = o.split_s;
+  telemetry::RecordingWriter out(recording_path(o), metadata(ctx, o), wo);
   const bool lockstep = ctx.options.mode == wmr::component::Mode::kLockstep;
-  const std::string start = utc_now();
-  const std::string rev = git_revision();
   EndTracker end;
   std::vector<std::unique_ptr<TopicRecorder>> recs;
   auto add_topics = [&](bool clocks) {
     for (const auto& robot : ctx.options.robots) {
       for (const auto& info : bus::kTopicTable) {
         if ((info.kind == bus::MessageKind::kClock) != clocks) continue;
-        if (!wanted.empty() && wanted.count(std::string(info.suffix)) == 0) continue;
+        if (!chosen(o.topics, robot, info.suffix)) continue;
         recs.push_back(
-            make_recorder(*ctx.participant, robot, info, reader_qos(info, ctx), dir, end));
+            make_recorder(*ctx.participant, out, robot, info, reader_qos(info, ctx), end));
       }
     }
   };
@@ -317,7 +278,7 @@ int record(wmr::component::Context& ctx, const Options& o) {
     for (;;) {
       std::string missing;
       for (const auto& r : recs) {
-        if (r->matched() < 1) missing += (missing.empty() ? "" : ", ") + r->robot + "/" + r->suffix;
+        if (r->matched() < 1) missing += (missing.empty() ? "" : ", ") + r->name;
       }
       if (missing.empty()) break;
       if (SteadyClock::now() >= deadline || wmr::component::stop_requested()) {
@@ -329,51 +290,39 @@ int record(wmr::component::Context& ctx, const Options& o) {
   }
   if (lockstep && o.settle_s > 0.0) {
     // A reader that matched a writer is not yet known to that writer: the writer learns of it
-    // through its own discovery message a moment later, and what it sends before goes elsewhere
-    // (pose and reference keep one sample for late joiners, telemetry none). The robot starts
-    // when it sees the clock reader: give the other writers this long to see theirs first.
+    // through its own discovery message a moment later, and what it sends before goes elsewhere.
+    // The robot starts when it sees the clock reader: give the other writers this long to see
+    // theirs first.
     std::this_thread::sleep_for(std::chrono::duration<double>(o.settle_s));
   }
   add_topics(true);
-  write_metadata(dir, ctx, o, recs, start, "", rev);
-  ctx.log->info("recording {} topics into {}", recs.size(), dir.string());
+  ctx.log->info("recording {} topics into {}", recs.size(), out.parts().front().string());
 
-  auto last_flush = SteadyClock::now();
   while (!wmr::component::stop_requested()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    if (SteadyClock::now() - last_flush >= std::chrono::milliseconds(250)) {
-      for (auto& r : recs) r->flush();
-      last_flush = SteadyClock::now();
-    }
   }
   // Drain: the last samples of the run may still be on their way.
-  const auto drain_start = SteadyClock::now();
+  const std::int64_t drain_start = steady_ns();
   for (;;) {
-    const auto now = SteadyClock::now();
+    const std::int64_t now = steady_ns();
     const std::int64_t fin = end.final_period.load();
     if (fin >= 0 && end.truth_seq.load() >= fin) break;
-    SteadyClock::time_point newest{};
-    for (const auto& r : recs) {
-      std::lock_guard lock(r->mutex_);
-      newest = std::max(newest, r->last_sample_);
-    }
-    if (now - std::max(newest, drain_start) >= std::chrono::milliseconds(200)) break;
-    if (now - drain_start >= std::chrono::seconds(1)) break;
+    std::int64_t newest = drain_start;
+    for (const auto& r : recs) newest = std::max(newest, r->last_sample_ns());
+    if (now - newest >= 200'000'000 || now - drain_start >= 1'000'000'000) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   for (auto& r : recs) r->close_reader();
+  out.close();
   std::uint64_t total = 0;
-  for (auto& r : recs) {
-    r->flush();
-    r->close_file();
-    total += r->samples();
-  }
-  write_metadata(dir, ctx, o, recs, start, utc_now(), rev);
   std::ostringstream gaps;
   for (const auto& r : recs) {
-    gaps << " " << r->robot << "/" << r->suffix << "=" << r->samples() << "/" << r->gaps();
+    const auto c = out.counters(r->id);
+    total += c.samples;
+    gaps << " " << r->name << "=" << c.samples << "/" << c.seq_gaps;
   }
-  ctx.log->info("{} samples recorded (topic=samples/seq gaps):{}", total, gaps.str());
+  ctx.log->info("{} samples recorded in {} (topic=samples/seq gaps):{}", total,
+                out.parts().front().string(), gaps.str());
   return 0;
 }
 
@@ -384,10 +333,20 @@ int main(int argc, char** argv) {
   return wmr::component::run_main(
       "recorder", argc, argv,
       [&](CLI::App& app) {
-        app.add_option("--out", o.out_dir, "recording folder")->required();
-        app.add_option("--topics", o.topics, "topic suffixes to record (default: all)")
+        app.add_option("--out", o.out,
+                       "the recording: FILE.db, or DIR/ for DIR/<name>-<UTC time>.db (never "
+                       "overwritten)")
+            ->required();
+        app.add_option("--topics", o.topics,
+                       "topics to record: suffix, robot/suffix or glob pattern (default: all)")
             ->delimiter(',');
-        app.add_option("--task-file", o.task_file, "the task file of the run (for the metadata)");
+        app.add_option("--split-mb", o.split_mb, "start a new part past this size (0: never)")
+            ->capture_default_str();
+        app.add_option("--split-s", o.split_s, "start a new part after this long (0: never)")
+            ->capture_default_str();
+        app.add_option("--task-file", o.task_file,
+                       "the task file of the run (its text and laws go into the metadata)");
+        app.add_option("--deployment", o.deployment, "the deployment file (for the metadata)");
         app.add_option("--settle-s", o.settle_s,
                        "lockstep: then wait this long before the clock reader (discovery)")
             ->capture_default_str();

@@ -2,7 +2,7 @@
 # the eight of Sec. 5.5 with the dfl law. Run from anywhere:
 #   tools/wmr launch deploy/deployments/local_lockstep.yaml [--domain N]
 # ${WMR_DEPLOYMENT_DIR} is the folder of this file (set by wmr-launch). The recording goes to
-# ./recordings/local_lockstep. Ctrl-C stops everything; the supervisor's exit code is the result.
+# ./recordings/local_lockstep-<UTC time>.db. Ctrl-C stops everything; the supervisor's exit code is the result.
 name: local_lockstep
 domain: 130
 backend: fastdds
@@ -10,7 +10,7 @@ grace_s: 3
 components:
   - name: recorder
     executable: wmr-recorder
-    args: [--mode, lockstep, --out, recordings/local_lockstep,
+    args: [--mode, lockstep, --out, recordings/, --deployment, local_lockstep,
            --task-file, "${WMR_DEPLOYMENT_DIR}/../tasks/eight_matched.yaml"]
   - name: odometry
     executable: wmr-odometry

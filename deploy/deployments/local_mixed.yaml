@@ -3,7 +3,7 @@
 # the eight of Sec. 5.5 with the dfl law. Run from anywhere:
 #   tools/wmr launch deploy/deployments/local_mixed.yaml [--domain N]
 # ${WMR_DEPLOYMENT_DIR} is the folder of this file (set by wmr-launch). The recording goes to
-# ./recordings/local_mixed. Ctrl-C stops everything; the supervisor's exit code is the result.
+# ./recordings/local_mixed-<UTC time>.db. Ctrl-C stops everything; the supervisor's exit code is the result.
 name: local_mixed
 domain: 131
 backend: fastdds
@@ -11,7 +11,7 @@ grace_s: 3
 components:
   - name: recorder
     executable: wmr-recorder
-    args: [--mode, lockstep, --out, recordings/local_mixed,
+    args: [--mode, lockstep, --out, recordings/, --deployment, local_mixed,
            --task-file, "${WMR_DEPLOYMENT_DIR}/../tasks/eight_matched.yaml"]
   - name: odometry
     executable: wmr-odometry

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # A distributed lockstep run gives exactly what the in-process simulator gives: every number of
 # `wmr-run TASK --mode lockstep --json` equals `wmr-sim --task TASK --json` (same profile, seed).
-#   run_equals_sim.sh BIN_DIR DOMAIN TASK_FILE PROFILE EXPECTED_EXIT [wmr-run options...]
+#   run_equals_sim.sh BIN_DIR DOMAIN|auto TASK_FILE PROFILE EXPECTED_EXIT [wmr-run options...]
+# (auto: wmr-run picks a free domain)
 # WMR_TRUNCATED_ERRORS=1: a refusal's text may be cut at string<128>; WMR_UPLINK_LOSSES_ONLY=1:
 # frames_lost may count the uplink only (the radio loses frames). Everything else stays exact.
 set -uo pipefail
@@ -21,8 +22,10 @@ done
 "$BIN/wmr-sim" --task "$TASK" --profile "$PROFILE" "${SIM_SETS[@]}" --json > "$WORK/sim.json"
 sim_rc=$?
 start=$(date +%s.%N)
-"$BIN/wmr-run" "$TASK" --mode lockstep --profile "$PROFILE" --domain "$DOMAIN" --json --quiet \
-  --record "$WORK/rec" "$@" > "$WORK/run.json" 2> "$WORK/run.err"
+DOMAIN_ARGS=()
+[[ "$DOMAIN" != auto ]] && DOMAIN_ARGS=(--domain "$DOMAIN")
+"$BIN/wmr-run" "$TASK" --mode lockstep --profile "$PROFILE" "${DOMAIN_ARGS[@]}" --json --quiet \
+  --record "$WORK/rec.db" "$@" > "$WORK/run.json" 2> "$WORK/run.err"
 run_rc=$?
 wall=$(echo "$(date +%s.%N) - $start" | bc)
 echo "wmr-run $(basename "$TASK") $PROFILE $*: exit $run_rc in ${wall} s wall"

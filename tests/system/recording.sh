@@ -1,0 +1,115 @@
+#!/usr/bin/env bash
+# Recordings end to end (docs/TELEMETRY.md):
+# 1. a lockstep run recorded: every per-period topic has every sample (clock, ground truth and
+#    control_state one per period, encoders = pose = wheel_cmd one per measured period: their seq
+#    gaps are exactly the radio's lost reports), and self-describing metadata;
+# 2. wmr-recording info and export --csv (row counts = samples);
+# 3. wmr-replay on another domain, recorded again by wmr-recorder: the same rows;
+# 4. bad input: not a recording, unknown topic, an existing --record file, a bad --rate.
+#   recording.sh BIN_DIR DOMAIN TASK_FILE
+set -uo pipefail
+source "$(dirname "$0")/common.sh"
+BIN="$1" DOMAIN="$2" TASK="$3"
+WORK="$(mktemp -d /tmp/wmr-rectest-XXXXXX)"
+REC_PID=""
+cleanup() {
+  [[ -n "$REC_PID" ]] && kill "$REC_PID" 2>/dev/null
+  rm -rf "$WORK"
+}
+trap cleanup EXIT
+PY=/usr/bin/python3
+
+# 1. the run (supermario, the radio losing 5 % of the frames: measured < periods)
+"$BIN/wmr-run" "$TASK" --profile supermario --set radio.p_loss=0.05 --record "$WORK/a.db" --quiet \
+  > "$WORK/run.txt" \
+  2> "$WORK/run.err" || { cat "$WORK/run.err" >&2; fail "wmr-run failed"; }
+"$PY" - "$WORK/a.db" "$TASK" <<'PY' || fail "the lockstep recording is not complete"
+import json, sqlite3, sys
+db = sqlite3.connect(sys.argv[1])
+meta = dict(db.execute("select key, value from metadata"))
+assert meta["format"] == "wmr-recording/1", meta["format"]
+assert meta["mode"] == "lockstep" and meta["profile"] == "supermario", meta
+assert meta["end_time"] and meta["start_time"], meta
+assert meta["task_file"].endswith(sys.argv[2].split("/")[-1]), meta["task_file"]
+assert "steps:" in meta["task_yaml"]
+laws = json.loads(meta["laws"])
+assert laws and all(l["law"] for l in laws if l["kind"] != "wait"), laws
+assert float(meta["v_max"]) > 0 and float(meta["omega_max"]) > 0
+topics = {r[0]: r[1:] for r in db.execute("select table_name, samples, seq_gaps, out_of_order from topics")}
+seqs = lambda t: [r[0] for r in db.execute(f'select seq from "mario/{t}" order by rowid')]
+unmeasured = {r[0] for r in db.execute('select seq from "mario/clock" where measured = 0')}
+recorded_gaps = 0
+for t, (n, gaps, ooo) in topics.items():
+    assert db.execute(f'select count(*) from "{t}"').fetchone()[0] == n, t
+    assert ooo == 0, (t, ooo)
+    # The only seq gaps are the periods whose encoder report the radio lost: nothing is measured,
+    # so nothing is estimated or commanded for them. The recorder lost nothing.
+    s = seqs(t.split("/")[1]) if t.split("/")[1] not in ("task", "task_status") else []
+    lost_on_radio = len([k for k in unmeasured if s and s[0] < k < s[-1]])
+    if t.split("/")[1] in ("encoders", "pose", "wheel_cmd"):
+        assert gaps == lost_on_radio, (t, gaps, lost_on_radio)
+    else:
+        assert gaps == 0, (t, gaps)
+    recorded_gaps += gaps
+assert db.execute("select sum(missing) from gaps").fetchone()[0] == recorded_gaps
+clock = seqs("clock")
+assert clock == list(range(len(clock))), "clock seq not 0..N"
+assert seqs("ground_truth") == clock, "one ground truth per period"
+measured = [r[0] for r in db.execute('select seq from "mario/clock" where measured = 1 order by rowid')]
+assert 0 < len(measured) < len(clock), (len(measured), len(clock))  # the radio lost some
+for t in ("encoders", "pose"):
+    assert seqs(t) == measured, t
+# the controller steps every period until the run's end (the robot may begin one more) and
+# commands the measured ones
+cs = seqs("control_state")
+assert cs == clock[:len(cs)] and len(cs) >= len(clock) - 1, (len(cs), len(clock))
+assert seqs("wheel_cmd") == [k for k in cs if k not in unmeasured], "a command per measured period"
+print(f"complete: {len(clock)} periods, {len(measured)} measured, "
+      + ", ".join(f"{t}={v[0]}" for t, v in sorted(topics.items())))
+PY
+
+# 2. info and export
+"$BIN/wmr-recording" info "$WORK/a.db" > "$WORK/info.txt" || fail "wmr-recording info failed"
+grep -q "samples lost:" "$WORK/info.txt" || { cat "$WORK/info.txt" >&2; fail "info: no gaps listed"; }
+grep -q "mario/encoders: 1 after seq" "$WORK/info.txt" || { cat "$WORK/info.txt" >&2; fail "info: where?"; }
+"$BIN/wmr-recording" export "$WORK/a.db" --csv "$WORK/csv" > /dev/null || fail "export failed"
+for t in clock pose control_state task; do
+  rows=$(($(wc -l < "$WORK/csv/mario/$t.csv") - 1))
+  want=$("$PY" -c "import sqlite3,sys; print(sqlite3.connect(sys.argv[1]).execute('select samples from topics where table_name=?', ('mario/$t',)).fetchone()[0])" "$WORK/a.db")
+  [[ "$rows" -eq "$want" ]] || fail "export: $t.csv has $rows rows, the recording $want"
+done
+head -1 "$WORK/csv/mario/pose.csv" | grep -q '^recv_ns,robot,seq,stamp_ns,x,y,theta' || fail "pose.csv header"
+
+# 3. replay → record again (lockstep readers: reliable, keep all), compare every row
+"$BIN/wmr-recorder" --mode lockstep --domain "$DOMAIN" --out "$WORK/b.db" > "$WORK/rec_b.log" 2>&1 &
+REC_PID=$!
+"$BIN/wmr-replay" "$WORK/a.db" --domain "$DOMAIN" --rate 5 --wait-readers 1 > "$WORK/replay.log" \
+  2>&1 || { cat "$WORK/replay.log" >&2; fail "wmr-replay failed"; }
+sleep 0.5
+kill -INT "$REC_PID"
+wait "$REC_PID" || { cat "$WORK/rec_b.log" >&2; fail "the second recorder failed"; }
+REC_PID=""
+"$PY" - "$WORK/a.db" "$WORK/b.db" <<'PY' || fail "the replayed stream differs from the recording"
+import sqlite3, sys
+a, b = (sqlite3.connect(f) for f in sys.argv[1:3])
+tables = [r[0] for r in a.execute("select table_name from topics")]
+for t in tables:
+    cols = [r[1] for r in a.execute(f'pragma table_info("{t}")')][1:]  # without recv_ns
+    q = f'select {", ".join(chr(34) + c + chr(34) for c in cols)} from "{t}" order by rowid'
+    ra, rb = a.execute(q).fetchall(), b.execute(q).fetchall()
+    assert ra == rb, f"{t}: {len(ra)} rows recorded, {len(rb)} replayed" + (
+        "" if len(ra) != len(rb) else f"; first difference {next(x for x in zip(ra, rb) if x[0] != x[1])}")
+print("replay: every row of", len(tables), "topics equal")
+PY
+
+# 4. bad input
+out=$("$BIN/wmr-recording" info /etc/hostname 2>&1); rc=$?
+[[ $rc -eq 2 && "$out" == *"not an SQLite file"* ]] || fail "info on a text file: $rc $out"
+out=$("$BIN/wmr-recording" export "$WORK/a.db" --csv "$WORK/x" --topics mario/odometry 2>&1); rc=$?
+[[ $rc -eq 2 && "$out" == *"no topic mario/odometry"* ]] || fail "export of an unknown topic: $rc $out"
+out=$("$BIN/wmr-run" "$TASK" --record "$WORK/a.db" 2>&1); rc=$?
+[[ $rc -eq 2 && "$out" == *"never overwritten"* ]] || fail "--record on an existing file: $rc $out"
+out=$("$BIN/wmr-replay" "$WORK/a.db" --domain "$DOMAIN" --rate 0 2>&1); rc=$?
+[[ $rc -ne 0 && "$out" == *"--rate 0"* ]] || fail "replay --rate 0: $rc $out"
+shm_check || fail "processes left /dev/shm files"
+echo "PASS"

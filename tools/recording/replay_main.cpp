@@ -1,0 +1,170 @@
+// wmr-replay: republishes a recording on the bus with its original timing (docs/TELEMETRY.md),
+// so that other components or tools consume it as if live.
+//
+//   wmr-replay FILE.db [--rate R] [--topics a,robot/b,...] [--wait-readers N]
+//              [--wait-timeout-s S] [--settle-s S] [common options: --backend, --domain, ...]
+//
+// Each topic is written on its recorded name with the QoS profile it was recorded with; samples
+// go out in the order they were received, sample i at t0 + (recv_ns_i − recv_ns_0) / R.
+// --wait-readers N: first wait (at most --wait-timeout-s) until every topic has N readers, then
+// --settle-s more (so that the readers' side of discovery is done too). Exit: 0 all sent, 1 a
+// write failed, 2 bad input (not a recording, unknown topic, bad rate).
+
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <thread>
+
+#include "wmr/bus/bus.hpp"
+#include "wmr/component/component.hpp"
+#include "wmr/telemetry/reader.hpp"
+
+namespace {
+
+namespace bus = wmr::bus;
+namespace telemetry = wmr::telemetry;
+using SteadyClock = std::chrono::steady_clock;
+
+struct Options {
+  std::string file;
+  double rate = 1.0;
+  std::vector<std::string> topics;
+  int wait_readers = 0;
+  double wait_timeout_s = 10.0;
+  double settle_s = 0.3;
+};
+
+/// One topic: its samples and a writer for them.
+class Track {
+ public:
+  virtual ~Track() = default;
+  virtual bus::WriteResult publish(std::size_t i) = 0;
+  [[nodiscard]] virtual std::int32_t matched() const = 0;
+  [[nodiscard]] virtual std::size_t size() const = 0;
+  [[nodiscard]] virtual std::int64_t recv_ns(std::size_t i) const = 0;
+  std::string name;
+};
+
+template <bus::Message T>
+class TypedTrack final : public Track {
+ public:
+  TypedTrack(bus::Participant& p, const telemetry::Recording& rec, const telemetry::TopicSummary& s)
+      : samples_(rec.read<T>(s.robot, s.topic)), writer_(p, s.table, s.qos) {
+    name = s.table;
+  }
+  bus::WriteResult publish(std::size_t i) override { return writer_.write(samples_[i].msg); }
+  [[nodiscard]] std::int32_t matched() const override { return writer_.status().matched; }
+  [[nodiscard]] std::size_t size() const override { return samples_.size(); }
+  [[nodiscard]] std::int64_t recv_ns(std::size_t i) const override { return samples_[i].recv_ns; }
+
+ private:
+  std::vector<telemetry::Stamped<T>> samples_;
+  bus::Writer<T> writer_;
+};
+
+bus::MessageKind kind_of(const telemetry::TopicSummary& s) {
+  for (std::uint32_t k = 0; k < std::tuple_size_v<bus::AllMessages>; ++k) {
+    const auto kind = static_cast<bus::MessageKind>(k);
+    if (bus::type_name(kind) == s.type) return kind;
+  }
+  throw telemetry::RecordingError(s.table + ": type " + s.type + " is not a wmr topic type");
+}
+
+bool chosen(const std::vector<std::string>& topics, const telemetry::TopicSummary& s) {
+  return topics.empty() || std::find(topics.begin(), topics.end(), s.topic) != topics.end() ||
+         std::find(topics.begin(), topics.end(), s.table) != topics.end();
+}
+
+int replay(wmr::component::Context& ctx, const Options& o) {
+  if (!(std::isfinite(o.rate) && o.rate > 0.0)) {
+    throw std::invalid_argument("--rate " + std::to_string(o.rate) +
+                                ": expected a finite factor > 0 (1: the original timing)");
+  }
+  const auto rec = telemetry::Recording::open(o.file);
+  for (const auto& t : o.topics) {
+    const bool known = std::any_of(rec.topics().begin(), rec.topics().end(),
+                                   [&](const auto& s) { return s.topic == t || s.table == t; });
+    if (!known) {
+      std::string list;
+      for (const auto& s : rec.topics()) list += (list.empty() ? "" : ", ") + s.table;
+      throw std::invalid_argument("--topics: " + t + " is not in " + o.file +
+                                  "; recorded: " + list);
+    }
+  }
+  std::vector<std::unique_ptr<Track>> tracks;
+  for (const auto& s : rec.topics()) {
+    if (!chosen(o.topics, s)) continue;
+    tracks.push_back(bus::dispatch(kind_of(s), [&]<class T>() -> std::unique_ptr<Track> {
+      return std::make_unique<TypedTrack<T>>(*ctx.participant, rec, s);
+    }));
+  }
+  // Every sample, in the order the recorder got them.
+  struct Event {
+    std::int64_t recv_ns;
+    std::size_t track;
+    std::size_t index;
+  };
+  std::vector<Event> events;
+  for (std::size_t t = 0; t < tracks.size(); ++t) {
+    for (std::size_t i = 0; i < tracks[t]->size(); ++i)
+      events.push_back({tracks[t]->recv_ns(i), t, i});
+  }
+  std::stable_sort(events.begin(), events.end(),
+                   [](const Event& a, const Event& b) { return a.recv_ns < b.recv_ns; });
+  if (o.wait_readers > 0) {
+    const auto deadline = SteadyClock::now() + std::chrono::duration<double>(o.wait_timeout_s);
+    for (;;) {
+      std::string missing;
+      for (const auto& t : tracks) {
+        if (t->matched() < o.wait_readers) missing += (missing.empty() ? "" : ", ") + t->name;
+      }
+      if (missing.empty()) break;
+      if (SteadyClock::now() >= deadline || wmr::component::stop_requested()) {
+        ctx.log->error("fewer than {} readers on {} after {} s", o.wait_readers, missing,
+                       o.wait_timeout_s);
+        return 1;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    std::this_thread::sleep_for(std::chrono::duration<double>(o.settle_s));
+  }
+  ctx.log->info("replaying {} samples of {} topics from {} at rate {}", events.size(),
+                tracks.size(), o.file, o.rate);
+  const auto t0 = SteadyClock::now();
+  std::uint64_t failed = 0;
+  for (const auto& e : events) {
+    if (wmr::component::stop_requested()) break;
+    const double dt = static_cast<double>(e.recv_ns - events.front().recv_ns) * 1e-9 / o.rate;
+    std::this_thread::sleep_until(
+        t0 + std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(dt)));
+    if (tracks[e.track]->publish(e.index) != bus::WriteResult::kOk) ++failed;
+  }
+  const double wall = std::chrono::duration<double>(SteadyClock::now() - t0).count();
+  ctx.log->info("{} samples sent in {:.3f} s, {} writes failed", events.size(), wall, failed);
+  return failed == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  return wmr::component::run_main(
+      "replay", argc, argv,
+      [&](CLI::App& app) {
+        app.add_option("file", o.file, "the recording (FILE.db)")->required();
+        app.add_option("--rate", o.rate, "time scale: 2 = twice as fast")->capture_default_str();
+        app.add_option("--topics", o.topics, "topic or robot/topic to replay (default: all)")
+            ->delimiter(',');
+        app.add_option("--wait-readers", o.wait_readers,
+                       "first wait until every topic has this many readers")
+            ->capture_default_str();
+        app.add_option("--wait-timeout-s", o.wait_timeout_s, "at most this long")
+            ->capture_default_str();
+        app.add_option("--settle-s", o.settle_s, "then this long more")->capture_default_str();
+      },
+      [&](wmr::component::Context& ctx) { return replay(ctx, o); });
+}

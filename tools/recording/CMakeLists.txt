@@ -5,3 +5,8 @@ target_link_libraries(wmr-recording PRIVATE wmr::telemetry CLI11::CLI11 wmr_warn
 
 add_executable(wmr-replay replay_main.cpp)
 target_link_libraries(wmr-replay PRIVATE wmr_component wmr::telemetry wmr_warnings)
+
+# The recorder's throughput, CPU and memory (tools/wmr bench recorder).
+add_executable(wmr-bench-recorder bench_recorder.cpp)
+target_link_libraries(wmr-bench-recorder PRIVATE wmr_component wmr_launch wmr::telemetry
+                                                 wmr_warnings)

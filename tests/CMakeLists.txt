@@ -79,6 +79,14 @@ set_tests_properties(system.recording.complete_export_replay PROPERTIES LABELS "
                      TIMEOUT 90)
 math(EXPR WMR_SYSTEM_DOMAIN "${WMR_SYSTEM_DOMAIN} + 1")
 
+# The recorder benchmark runs (one robot, 20 Hz, 1 s) and loses nothing at the nominal load.
+if(TARGET wmr-bench-recorder)
+  add_test(NAME system.recording.bench_smoke
+           COMMAND sh -c "'$<TARGET_FILE:wmr-bench-recorder>' --domain ${WMR_SYSTEM_DOMAIN} --robots 1 --rate 20 --seconds 1 --log-level warn | tee /dev/stderr | awk 'NR == 2 && $5 == 140 && $6 == 0 { ok = 1 } END { exit !ok }'")
+  set_tests_properties(system.recording.bench_smoke PROPERTIES LABELS "system;telemetry" TIMEOUT 60)
+  math(EXPR WMR_SYSTEM_DOMAIN "${WMR_SYSTEM_DOMAIN} + 1")
+endif()
+
 # Exit codes for a malformed task file (2, file:line, nothing started).
 add_test(NAME system.exit_codes.malformed_task
          COMMAND ${WMR_SYS}/exit_codes.sh ${WMR_BIN} ${WMR_SYSTEM_DOMAIN} ${WMR_SYS}/tasks

@@ -3,6 +3,7 @@
 #include <map>
 #include <optional>
 
+#include "wmr/component/convert.hpp"
 #include "wmr/control/command_path.hpp"
 #include "wmr/telemetry/reader.hpp"
 
@@ -150,19 +151,9 @@ Rebuilt rebuild(const fs::path& file, const std::string& robot, const task::Plan
         continue;
       }
       switch (step.kind) {
-        case task::StepKind::kTrack: {
-          const bus::ReferenceSample& m = rf->second;
-          ReferenceSample rs;
-          rs.t = m.t;
-          rs.pose = {m.x, m.y, m.theta};
-          rs.feedforward = {m.v, m.omega};
-          rs.x_dot = m.x_dot;
-          rs.y_dot = m.y_dot;
-          rs.x_ddot = m.x_ddot;
-          rs.y_ddot = m.y_ddot;
-          row.reference = rs;
+        case task::StepKind::kTrack:
+          row.reference = component::from_message(rf->second);
           break;
-        }
         case task::StepKind::kPosture:
           row.reference = goal_reference(step.goal, row.task_t);
           break;

@@ -10,7 +10,8 @@
 // sample count and seq gaps. Committed every 200 ms: killed, it loses at most that.
 //
 // SIGINT/SIGTERM: it keeps reading until the run's last period is in (when an idle task said
-// which that is) or nothing came for 200 ms (at most 1 s), then commits, writes the end time and
+// which that is: its ground truth and the status that ended it) or nothing came for 200 ms (at
+// most 1 s), then commits, writes the end time and
 // prints the seq gaps per topic.
 //
 // Lockstep: the clock readers are created last, once every other reader has matched a writer
@@ -66,6 +67,7 @@ struct Options {
 struct EndTracker {
   std::atomic<std::int64_t> final_period{-1};  ///< period of the last step's end
   std::atomic<std::int64_t> truth_seq{-1};     ///< newest ground_truth seq
+  std::atomic<std::int64_t> end_status{-1};    ///< period of the newest succeeded/failed status
 };
 
 /// One recorded topic: a reader whose samples go into the recording.
@@ -112,6 +114,11 @@ class TypedRecorder final : public TopicRecorder {
     if constexpr (std::is_same_v<T, bus::Task>) {
       if (m.kind == bus::TaskKind::kIdle && m.task_id != 0) {
         end_.final_period.store(static_cast<std::int64_t>(m.start_period) - 1);
+      }
+    }
+    if constexpr (std::is_same_v<T, bus::TaskStatus>) {
+      if (m.state == bus::TaskState::kSucceeded || m.state == bus::TaskState::kFailed) {
+        end_.end_status.store(std::max(end_.end_status.load(), std::int64_t{m.period}));
       }
     }
     last_sample_ns_.store(steady_ns());
@@ -306,7 +313,9 @@ int record(wmr::component::Context& ctx, const Options& o) {
   for (;;) {
     const std::int64_t now = steady_ns();
     const std::int64_t fin = end.final_period.load();
-    if (fin >= 0 && end.truth_seq.load() >= fin) break;
+    // The run's end is in: the last period's ground truth and the status that ended it (the
+    // statuses travel on their own topic and may come after the idle task).
+    if (fin >= 0 && end.truth_seq.load() >= fin && end.end_status.load() >= fin) break;
     std::int64_t newest = drain_start;
     for (const auto& r : recs) newest = std::max(newest, r->last_sample_ns());
     if (now - newest >= 200'000'000 || now - drain_start >= 1'000'000'000) break;

@@ -26,5 +26,17 @@ if(WMR_BUILD_TESTS)
              test $(ls $d/fig | wc -l) -eq 12
              for f in $d/fig/*.png; do test $(stat -c %s $f) -gt 15000; done
              ! /usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/plot/wmr_plot.py' /etc/hostname --out $d/bad 2>/dev/null")
-  set_tests_properties(plot_figures PROPERTIES LABELS "tools")
+  set_tests_properties(plot_figures PROPERTIES LABELS "tools;plot")
+  # wmr plot on a recording: a schema-exact fixture recording (docs/TELEMETRY.md) built from wmr-sim
+  # traces reads back as its trace, gives every figure with content; bad inputs are refused by name.
+  add_test(NAME plot_recording
+           COMMAND ${CMAKE_COMMAND} -E env WMR_SIM=$<TARGET_FILE:wmr-sim>
+                   /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot/test_wmr_plot.py)
+  set_tests_properties(plot_recording PROPERTIES LABELS "tools;plot" TIMEOUT 300)
+  # wmr report's matrix is wmr sim all's, and deploy/tasks/paper/*.yaml run those experiments
+  # exactly (every JSON number of wmr-sim --task = wmr-sim SCENARIO --law LAW, both profiles).
+  add_test(NAME report_paper_tasks
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report/check_paper_tasks.py
+                   $<TARGET_FILE:wmr-sim>)
+  set_tests_properties(report_paper_tasks PROPERTIES LABELS "tools;report" TIMEOUT 120)
 endif()

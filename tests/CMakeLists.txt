@@ -88,3 +88,9 @@ add_test(NAME system.realtime.forward_parking_polar
          COMMAND ${WMR_SYS}/realtime.sh ${WMR_BIN} 231 ${WMR_TASKS}/forward_parking_polar.yaml
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(system.realtime.forward_parking_polar PROPERTIES LABELS "system" TIMEOUT 60)
+
+# wmr report --quick (tools/report): two paper experiments distributed, recorded, plotted, reported.
+# wmr-run picks its own free domain (150..199) for each run.
+add_test(NAME system.report_quick COMMAND ${WMR_SYS}/report_quick.sh ${WMR_BIN}
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(system.report_quick PROPERTIES LABELS "system;report" TIMEOUT 300)

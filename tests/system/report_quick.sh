@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# wmr report --quick: two paper experiments on the six processes (lockstep, ideal profile, a free
+# domain in 150..199 picked by wmr-run), recorded, plotted; report.md and a self-contained
+# report.html with the measured rows, the paper's claims, the figures and the progress on stderr.
+#   report_quick.sh BIN_DIR
+set -uo pipefail
+source "$(dirname "$0")/common.sh"
+BIN="$1"
+ROOT="$(cd "$(dirname "$0")/../.." && pwd)"
+WORK="$(mktemp -d /tmp/wmr-systest-report-XXXXXX)"
+trap 'if [[ ${KEEP:-0} == 1 ]]; then echo "kept $WORK" >&2; else rm -rf "$WORK"; fi' EXIT
+fail_keep() { KEEP=1; fail "$@"; }
+
+start=$(date +%s.%N)
+/usr/bin/python3 "$ROOT/tools/report/wmr_report.py" --quick --out "$WORK/r" --wmr-run "$BIN/wmr-run" \
+  > "$WORK/out" 2> "$WORK/err"
+rc=$?
+echo "wmr report --quick: exit $rc in $(echo "$(date +%s.%N) - $start" | bc) s wall"
+cat "$WORK/err"
+[[ $rc -eq 0 ]] || fail_keep "wmr report exited with $rc, expected 0"
+R="$WORK/r"
+for f in report.md report.html; do [[ -s "$R/$f" ]] || fail_keep "$f missing"; done
+# Progress on stderr, one [i/N] line per run start and end.
+grep -q '^\[0/2\] .* eight_matched dfl \.\.\.' "$WORK/err" || fail_keep "no progress line for run 1"
+grep -q '^\[2/2\] .* forward_parking polar: ok' "$WORK/err" || fail_keep "no progress line for run 2"
+# The table rows, with numbers from the runs' JSON.
+/usr/bin/python3 - "$R" <<'PY' || fail_keep "report.md does not hold the runs' numbers"
+import json, sys, re
+r = sys.argv[1]
+md = open(f"{r}/report.md", encoding="utf-8").read()
+for name, scenario, law in (("forward_parking_polar", "forward_parking", "polar"),
+                            ("eight_matched_dfl", "eight_matched", "dfl")):
+    j = json.load(open(f"{r}/runs/{name}.json"))
+    assert j["profile"] == "ideal", j["profile"]
+    row = [l for l in md.splitlines() if l.startswith(f"| {scenario} | {law} |")]
+    assert len(row) == 1, (scenario, law, row)
+    cells = [c.strip() for c in row[0].strip("|").split("|")]
+    assert cells[3] == str(j["inversions"]), cells
+    assert cells[4] == f"{j['path_m']:.2f}", cells
+    assert cells[5] == f"{j['sat_v_s']:.2f}" and cells[6] == f"{j['sat_w_s']:.2f}", cells
+    if j["mean_ep_m"] is None:
+        assert cells[2] == f"{j['settle_s']:.2f}", cells
+    else:
+        assert cells[7] == f"{100 * j['mean_ep_m']:.2f} cm", cells
+        assert cells[8] == f"{100 * j['max_ep_m']:.2f} cm", cells
+    assert cells[11] == "✔ every number", cells  # lockstep: the distributed run = wmr sim
+    print("row ok:", row[0][:100])
+assert "average error 0.38 cm" in md and "fast natural" in md, "the paper's claims are missing"
+PY
+for run in forward_parking_polar eight_matched_dfl; do
+  n=$(ls "$R/figures/$run" | wc -l)
+  [[ $n -eq 12 ]] || fail_keep "$run: $n figure files, expected 12"
+  for f in "$R/figures/$run"/*.png; do
+    [[ $(stat -c %s "$f") -gt 15000 ]] || fail_keep "$f is too small"
+  done
+  grep -q "figures/$run/path.png" "$R/report.md" || fail_keep "report.md does not link $run's path"
+  [[ -e "$R/runs/$run.db" ]] || fail_keep "no recording runs/$run.db"
+done
+# Self-contained HTML: the figures embedded (12 PNG), no external resource but the SVG links.
+[[ $(grep -o 'src=.data:image/png;base64,' "$R/report.html" | wc -l) -eq 12 ]] ||
+  fail_keep "report.html does not embed the 12 PNG figures"
+grep -q '<td>forward_parking</td><td>polar</td>' "$R/report.html" || fail_keep "report.html lacks its rows"
+shm_check || fail "Fast DDS files left in /dev/shm"
+echo "OK: report.md, report.html and 24 figure files"

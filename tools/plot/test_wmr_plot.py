@@ -126,6 +126,13 @@ class PlotRecording(unittest.TestCase):
         with open(good, "rb") as f, open(trunc, "wb") as g:
             g.write(f.read()[:30000])
         self.refused(trunc, [trunc, "truncated", "30000 bytes"])
+        # With a WAL beside it the file may legitimately be shorter than its header says: then
+        # SQLite's own check finds the damage.
+        walt = os.path.join(self.d, "truncated_wal.db")
+        with open(good, "rb") as f, open(walt, "wb") as g:
+            g.write(f.read()[:30000])
+        open(walt + "-wal", "wb").close()
+        self.refused(walt, [walt, "truncated"])
         short = os.path.join(self.d, "short.db")
         with open(short, "wb") as g:
             g.write(b"SQLite format 3\x00\x10\x00")

@@ -128,10 +128,10 @@ def load_csv(path, v_max, omega_max):
 def recording_parts(path):
     """NAME.db, then NAME.1.db, NAME.2.db, ... while they exist."""
     parts = [path]
-    stem = path[:-3] if path.endswith(".db") else path
+    stem, ext = os.path.splitext(path)  # as libs/telemetry's part_path: stem.N.ext
     i = 1
-    while os.path.isfile(f"{stem}.{i}.db"):
-        parts.append(f"{stem}.{i}.db")
+    while os.path.isfile(f"{stem}.{i}{ext}"):
+        parts.append(f"{stem}.{i}{ext}")
         i += 1
     return parts
 
@@ -163,10 +163,13 @@ def check_sqlite_file(path):
 def connect(path):
     try:
         db = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
-        db.execute("SELECT count(*) FROM sqlite_master").fetchone()
-        return db
+        check = [r[0] for r in db.execute("PRAGMA quick_check").fetchall()]
     except sqlite3.DatabaseError as e:
         raise InputError(f"{path}: cannot read the recording (truncated or corrupt?): {e}")
+    if check != ["ok"]:
+        raise InputError(f"{path}: damaged or truncated recording (SQLite quick_check: "
+                         f"{'; '.join(check[:3])})")
+    return db
 
 
 def query(db, path, sql, args=()):

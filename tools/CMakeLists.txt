@@ -17,6 +17,12 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/run/CMakeLists.txt)
   add_subdirectory(run)
 endif()
 
+# A recording read back with libs/telemetry's typed reader (checks the plotter's test fixture).
+if(TARGET wmr_telemetry)
+  add_executable(wmr-recording-check plot/recording_check.cpp)
+  target_link_libraries(wmr-recording-check PRIVATE wmr_telemetry wmr_warnings)
+endif()
+
 if(WMR_BUILD_TESTS)
   # The figure set of a run: 6 figures x (PNG, SVG), each PNG with real content.
   add_test(NAME plot_figures
@@ -33,6 +39,20 @@ if(WMR_BUILD_TESTS)
            COMMAND ${CMAKE_COMMAND} -E env WMR_SIM=$<TARGET_FILE:wmr-sim>
                    /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot/test_wmr_plot.py)
   set_tests_properties(plot_recording PROPERTIES LABELS "tools;plot" TIMEOUT 300)
+  if(TARGET wmr-recording-check)
+    # The fixture is a recording for the C++ reader too: every topic decodes as its message type.
+    add_test(NAME plot_fixture_is_a_recording
+             COMMAND bash -c "set -e; d=$(mktemp -d); trap 'rm -rf $d' EXIT
+               '$<TARGET_FILE:wmr-sim>' eight_offset --law dfl --out $d >/dev/null
+               /usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/plot/make_fixture_recording.py' $d/eight_offset_dfl.csv --law dfl --out $d/r.db >/dev/null
+               '$<TARGET_FILE:wmr-recording-check>' $d/r.db | tee $d/out
+               grep -qx 'mario/ground_truth 2513' $d/out
+               grep -qx 'mario/reference 2513' $d/out
+               grep -qx 'mario/task 2' $d/out
+               /usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/plot/make_fixture_recording.py' $d/eight_offset_dfl.csv --law dfl --out $d/bad.db --no-format >/dev/null
+               ! '$<TARGET_FILE:wmr-recording-check>' $d/bad.db 2>/dev/null")
+    set_tests_properties(plot_fixture_is_a_recording PROPERTIES LABELS "tools;plot" TIMEOUT 60)
+  endif()
   # wmr report's matrix is wmr sim all's, and deploy/tasks/paper/*.yaml run those experiments
   # exactly (every JSON number of wmr-sim --task = wmr-sim SCENARIO --law LAW, both profiles).
   add_test(NAME report_paper_tasks

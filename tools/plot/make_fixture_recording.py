@@ -4,6 +4,7 @@ trace CSV of `wmr sim ... --out DIR`, for testing the readers (wmr plot, wmr rep
 
   make_fixture_recording.py TRACE.csv --out RUN.db --law polar [--robot mario] [--period-s 0.05]
       [--v-max 0.3] [--omega-max 0.5]
+      [--split-rows N]                                           (parts RUN.1.db, ... of N periods)
       [--no-format] [--drop-table TOPIC] [--empty-table TOPIC]   (broken recordings, for tests)
 
 Every topic table of the IDL is created with its recv_ns column and its fields in IDL order;
@@ -78,6 +79,8 @@ def main():
     ap.add_argument("--period-s", type=float, default=0.05)
     ap.add_argument("--v-max", type=float, default=0.3)
     ap.add_argument("--omega-max", type=float, default=0.5)
+    ap.add_argument("--split-rows", type=int, default=0,
+                    help="split into parts RUN.db, RUN.1.db, ... of this many periods each")
     ap.add_argument("--no-format", action="store_true", help="leave out metadata 'format'")
     ap.add_argument("--drop-table", action="append", default=[], help="leave out this topic")
     ap.add_argument("--empty-table", action="append", default=[], help="no rows for this topic")
@@ -148,9 +151,25 @@ def main():
                          "", "idle", "", "[]", 0.0, 0.0, 0.0, "", "", "[]", "[]", 0, 0, 0.0, 0.0,
                          0, 0, 0.0))
 
-    if os.path.exists(a.out):
-        os.remove(a.out)
-    db = sqlite3.connect(a.out)
+    # Parts (--split-rows N): periods [i N, (i + 1) N) in part i, each row where its recv_ns falls.
+    nparts = 1
+    if a.split_rows:
+        nparts = (last + a.split_rows) // a.split_rows
+    span = round(a.split_rows * ts * 1e9) if a.split_rows else 1
+    stem, ext = os.path.splitext(a.out)
+    for part in range(nparts):
+        path = a.out if part == 0 else f"{stem}.{part}{ext}"
+        mine = {t: [r for r in rows_t
+                    if nparts == 1 or min(nparts - 1, max(0, (r[0] - START_NS) // span)) == part]
+                for t, rows_t in data.items()}
+        write_part(path, part, mine, a, robot, ts, laws)
+        print(path)
+
+
+def write_part(path, part, data, a, robot, ts, laws):
+    if os.path.exists(path):
+        os.remove(path)
+    db = sqlite3.connect(path)
     db.execute("PRAGMA journal_mode=WAL")
     db.execute("CREATE TABLE metadata(key TEXT PRIMARY KEY, value TEXT)")
     db.execute("CREATE TABLE topics(table_name TEXT PRIMARY KEY, robot TEXT, topic TEXT, "
@@ -159,7 +178,7 @@ def main():
     db.execute("CREATE TABLE gaps(table_name TEXT, after_seq INTEGER, next_seq INTEGER, "
                "missing INTEGER, recv_ns INTEGER)")
     meta = {
-        "format": "wmr-recording/1", "part": "0", "backend": "fixture", "domain": "0",
+        "format": "wmr-recording/1", "part": str(part), "backend": "fixture", "domain": "0",
         "mode": "lockstep", "profile": "fixture", "seed": "1", "sets": "[]",
         "period_s": repr(ts), "v_max": repr(a.v_max), "omega_max": repr(a.omega_max),
         "robots": json.dumps([robot]), "deployment": "", "task_file": a.trace,
@@ -184,7 +203,6 @@ def main():
                     len(rows_t)))
     db.commit()
     db.close()
-    print(a.out)
 
 
 if __name__ == "__main__":

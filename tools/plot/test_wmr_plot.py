@@ -79,6 +79,22 @@ class PlotRecording(unittest.TestCase):
         self.assertEqual([g[:3] for g in r.goals], [(-1.0, -0.6, 0.0), (0.0, 0.0, 0.0)])
         self.assertEqual(sorted(set(r.step)), [0, 1])
 
+    def test_split_recording_reads_as_one(self):
+        for name, law in (("parallel_parking_dfl_posture", "dfl_posture"),
+                          ("eight_offset_dfl", "dfl")):
+            split = self.fixture(name, law, "--split-rows", "500")
+            self.assertTrue(os.path.isfile(split[:-3] + ".2.db"), "expected three parts or more")
+            whole = wmr_plot.load(os.path.join(self.d, f"{name}.db"))
+            parts = wmr_plot.load(split)
+            for attr in ("t", "step", "kind", "x", "xe", "xr", "yr", "v", "w", "goals"):
+                self.assertEqual(getattr(parts, attr), getattr(whole, attr), f"{name}: {attr}")
+            # Without its first part a recording is a different one: the task is not there.
+            os.rename(split, split + ".away")
+            try:
+                self.refused(split, [split, "No such file"])
+            finally:
+                os.rename(split + ".away", split)
+
     def test_errors_are_in_the_reference_frame(self):
         r = wmr_plot.Run()
         r.t, r.x, r.y = [0.0], [1.0], [2.0]

@@ -302,13 +302,20 @@ def checks(results):
                     2.0 <= p["sat_v_s"] <= 3.0 and 2.0 <= p["sat_w_s"] <= 3.0))
     pp = by(results, "parallel_parking", "polar")
     if pp:
-        out.append(("parallel parking, polar: no backup maneuver", f"{pp['inversions']} inversions",
+        out.append(("parallel parking, polar: no backup maneuver", f"{pp['inversions']} inversion(s)",
                     pp["inversions"] == 0))
     pd = by(results, "parallel_parking", "dfl_posture")
     if pd:
         out.append(("parallel parking, dfl_posture via q_v: one backup (backward, then forward)",
-                    f"{pd['inversions']} inversions", pd["inversions"] == 1))
+                    f"{pd['inversions']} inversion(s)", pd["inversions"] == 1))
     return out
+
+
+def common_notes(results):
+    """Notes every run has (said once)."""
+    if len(results) < 2:
+        return []
+    return [n_ for n_ in results[0]["notes"] if all(n_ in r["notes"] for r in results[1:])]
 
 
 def header_info(a, results, wall):
@@ -324,7 +331,9 @@ def header_info(a, results, wall):
         ("runs", f"{len(results)}" + (" (--quick subset)" if a.quick else " (the wmr sim all "
                                                                          "matrix)")),
         ("wall time", f"{wall:.1f} s"),
-    ]
+    ] + ([("note", "the ideal profile is exact kinematics, not the paper's robot: compare its "
+                   "numbers with the paper's on the supermario profile")]
+         if "ideal" in profiles else [])
 
 
 FIG_TITLES = {"states": "x, y, θ vs t", "path": "Cartesian motion, stroboscopic",
@@ -351,12 +360,14 @@ def write_md(path, a, results, wall):
               "| claim | measured | holds |", "|---|---|---|"]
         L += [f"| {c} | {m} | {'✔' if ok else '✘'} |" for c, m, ok in cs]
     L += ["", "## Runs", ""]
+    common = common_notes(results)
+    L += [f"Every run: {n_}" for n_ in common] + ([""] if common else [])
     for r in results:
         extra = ""
         if "samples" in r:
             extra = f"; recording {r['samples']} samples, {r['gaps']} seq gaps ({r['format']})"
         L.append(f"- `{r['name']}`: `{r['cmd']}`, rc {r['rc']}, {r['wall_s']:.1f} s wall{extra}")
-        for n_ in r["notes"] + r.get("warnings", []):
+        for n_ in [x for x in r["notes"] if x not in common] + r.get("warnings", []):
             L.append(f"  - note: {n_}")
         for p in r["problems"]:
             L.append(f"  - **problem**: {p}")
@@ -399,14 +410,18 @@ def write_html(path, a, results, wall, out):
             H.append(f"<tr><td>{e(c)}</td><td>{e(m)}</td><td class='{'ok' if ok else 'bad'}'>"
                      f"{'✔' if ok else '✘'}</td></tr>")
         H.append("</table>")
-    H.append("<h2>Runs</h2><ul>")
+    H.append("<h2>Runs</h2>")
+    common = common_notes(results)
+    H += [f"<p>Every run: {e(n_)}</p>" for n_ in common]
+    H.append("<ul>")
     for r in results:
         extra = ""
         if "samples" in r:
             extra = f"; recording {r['samples']} samples, {r['gaps']} seq gaps ({r['format']})"
         H.append(f"<li><code>{e(r['cmd'])}</code>: rc {r['rc']}, {r['wall_s']:.1f} s wall"
                  f"{e(extra)}<ul>")
-        H += [f"<li>note: {e(n_)}</li>" for n_ in r["notes"] + r.get("warnings", [])]
+        H += [f"<li>note: {e(n_)}</li>" for n_ in
+              [x for x in r["notes"] if x not in common] + r.get("warnings", [])]
         H += [f"<li class='bad'>problem: {e(p)}</li>" for p in r["problems"]]
         H.append("</ul></li>")
     H.append("</ul><h2>Figures</h2><p>Click a figure for its SVG.</p>")

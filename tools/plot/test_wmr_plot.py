@@ -165,6 +165,7 @@ class PlotRecording(unittest.TestCase):
         self.refused(noref, [noref, '"mario/reference" has no samples'])
         self.refused(os.path.join(self.d, "missing.db"), ["missing.db", "No such file"])
         self.refused("/etc/hostname", ["/etc/hostname", "trace"])
+        self.refused(self.d, [self.d, "is a folder", ".csv"])
         self.refused(good, ["--strobe", "positive"], "--strobe", "0")
 
     def test_posture_run_needs_no_reference_samples(self):

@@ -375,6 +375,13 @@ def load_recording(path, robot=None):
 
 def load(path, robot=None, v_max=0.3, omega_max=0.5):
     """A Run from a recording (.db, or any SQLite file) or a trace CSV."""
+    if os.path.isdir(path):
+        traces = sorted(f for f in os.listdir(path) if f.endswith(".csv"))
+        hint = (f"; the trace wmr-run wrote there: {os.path.join(path, traces[0])}" if traces
+                else "")
+        raise InputError(f"{path} is a folder, not a recording file (expected a {FORMAT} "
+                         f".db file or a trace .csv; a folder of CSVs is the older recorder's"
+                         f"{hint})")
     try:
         with open(path, "rb") as f:
             head = f.read(16)

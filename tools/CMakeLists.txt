@@ -59,4 +59,14 @@ if(WMR_BUILD_TESTS)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report/check_paper_tasks.py
                    $<TARGET_FILE:wmr-sim>)
   set_tests_properties(report_paper_tasks PROPERTIES LABELS "tools;report" TIMEOUT 120)
+  # wmr report refuses bad options before it starts anything (exit 2, the bad value named).
+  set(r "/usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/report/wmr_report.py' --out $d/r --wmr-run '$<TARGET_FILE:wmr-sim>'")
+  add_test(NAME report_bad_input
+           COMMAND bash -c "d=$(mktemp -d); trap 'rm -rf $d' EXIT; set -e
+             ${r} --only warp 2>$d/e1 && exit 1; grep -qF -- '--only warp: expected SCENARIO[:LAW] of the matrix: eight_matched:linear' $d/e1
+             ${r} --only forward_parking:warp 2>$d/e2 && exit 1; grep -q -- '--only forward_parking:warp' $d/e2
+             ${r} --profile mars 2>$d/e3 && exit 1; grep -q -- '--profile mars: expected ideal or supermario' $d/e3
+             /usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/report/wmr_report.py' --out $d/r --wmr-run $d/none 2>$d/e4 && exit 1; grep -qF -- '/none: no such executable' $d/e4
+             test ! -e $d/r/report.md")
+  set_tests_properties(report_bad_input PROPERTIES LABELS "tools;report" TIMEOUT 60)
 endif()

@@ -83,6 +83,11 @@ PAPER_MEAN_CM = {("eight_matched", "linear"): 1.0, ("eight_matched", "nonlinear"
                  ("eight_matched", "dfl"): 0.38}
 
 
+def die(msg):
+    sys.stderr.write(f"wmr report: {msg}\n")
+    sys.exit(2)
+
+
 def task_file(scenario, law):
     return os.path.join(TASKS, f"{scenario}_{law}.yaml")
 
@@ -462,15 +467,15 @@ def main():
     a.wmr_sim = os.path.join(os.path.dirname(a.wmr_run), "wmr-sim")
     a.profile = a.profile or ("ideal" if a.quick else "supermario")
     if a.profile not in ("ideal", "supermario"):
-        sys.exit(f"wmr report: --profile {a.profile}: expected ideal or supermario")
+        die(f"--profile {a.profile}: expected ideal or supermario")
     for exe in (a.wmr_run, a.wmr_sim):
         if not os.access(exe, os.X_OK):
-            sys.exit(f"wmr report: {exe}: no such executable (build it: tools/wmr build)")
+            die(f"{exe}: no such executable (build it: tools/wmr build)")
     entries = [m for m in MATRIX if not a.quick or (m[0], m[1]) in QUICK]
     for o in a.only:
         sc, _, law = o.partition(":")
         if not any(m[0] == sc and (not law or m[1] == law) for m in MATRIX):
-            sys.exit(f"wmr report: --only {o}: expected SCENARIO[:LAW] of the matrix: " +
+            die(f"--only {o}: expected SCENARIO[:LAW] of the matrix: " +
                      ", ".join(f"{m[0]}:{m[1]}" for m in MATRIX))
     if a.only:
         entries = [m for m in entries if any(
@@ -478,7 +483,7 @@ def main():
             for o in a.only)]
     for m in entries:
         if not os.path.isfile(task_file(m[0], m[1])):
-            sys.exit(f"wmr report: {task_file(m[0], m[1])}: task file missing")
+            die(f"{task_file(m[0], m[1])}: task file missing")
     out = os.path.abspath(a.out)
     os.makedirs(os.path.join(out, "runs"), exist_ok=True)
     t0 = time.monotonic()

@@ -25,6 +25,7 @@ import html
 import json
 import math
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -127,6 +128,17 @@ def recording_stats(rec):
             m.get("format", "?"))
 
 
+def remove_recording(rec):
+    """REC and its parts (REC.1.db, ...), WAL and shared-memory files, or the CSV folder."""
+    if os.path.isdir(rec):
+        shutil.rmtree(rec)
+        return
+    for part in wmr_plot.recording_parts(rec) if os.path.exists(rec) else []:
+        for f in (part, part + "-wal", part + "-shm"):
+            if os.path.exists(f):
+                os.remove(f)
+
+
 def run_one(entry, i, n, a, out):
     scenario, law, strobe = entry
     name = f"{scenario}_{law}"
@@ -141,6 +153,7 @@ def run_one(entry, i, n, a, out):
     if a.backend:
         cmd += ["--backend", a.backend]
     res["cmd"] = " ".join(["wmr-run", os.path.relpath(task, ROOT)] + cmd[2:])
+    remove_recording(rec)  # an earlier report's, in this folder: this run records afresh
     progress(i - 1, n, f"{scenario} {law} ...")
     t0 = time.monotonic()
     for attempt in range(1 + a.retries):

@@ -16,6 +16,7 @@ add_subdirectory(launch)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/run/CMakeLists.txt)
   add_subdirectory(run)
 endif()
+add_subdirectory(recording)
 
 # A recording read back with libs/telemetry's typed reader (checks the plotter's test fixture).
 if(TARGET wmr_telemetry)

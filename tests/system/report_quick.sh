@@ -54,7 +54,8 @@ for run in forward_parking_polar eight_matched_dfl; do
     [[ $(stat -c %s "$f") -gt 15000 ]] || fail_keep "$f is too small"
   done
   grep -q "figures/$run/path.png" "$R/report.md" || fail_keep "report.md does not link $run's path"
-  [[ -e "$R/runs/$run.db" ]] || fail_keep "no recording runs/$run.db"
+  [[ "$(head -c 15 "$R/runs/$run.db")" == "SQLite format 3" ]] || fail_keep "runs/$run.db is not an SQLite recording"
+  grep -q "^- \`$run\`: .*, 0 seq gaps (wmr-recording/1)" "$R/report.md" || fail_keep "report.md lacks $run's recording line"
 done
 # Self-contained HTML: the figures embedded (12 PNG), no external resource but the SVG links.
 [[ $(grep -o 'src=.data:image/png;base64,' "$R/report.html" | wc -l) -eq 12 ]] ||

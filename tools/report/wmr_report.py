@@ -25,7 +25,7 @@ import html
 import json
 import math
 import os
-import shutil
+import sqlite3
 import subprocess
 import sys
 import time
@@ -110,29 +110,23 @@ def tail(path, n=15):
 
 
 def recording_stats(rec):
-    """(samples, seq_gaps, format) from the recording's own bookkeeping."""
-    if os.path.isfile(rec):
-        import sqlite3
-        db = sqlite3.connect(f"file:{rec}?mode=ro", uri=True)
+    """(samples, seq_gaps, format) from the recording's own bookkeeping (every part)."""
+    samples = gaps = 0
+    fmt = "?"
+    for part in wmr_plot.recording_parts(rec):
+        db = sqlite3.connect(f"file:{part}?mode=ro", uri=True)
         try:
             s, g = db.execute("SELECT sum(samples), sum(seq_gaps) FROM topics").fetchone()
             fmt = db.execute("SELECT value FROM metadata WHERE key='format'").fetchone()[0]
         finally:
             db.close()
-        return int(s or 0), int(g or 0), fmt
-    meta = os.path.join(rec, "metadata.json")
-    with open(meta) as f:
-        m = json.load(f)
-    topics = m.get("topics", [])
-    return (sum(t.get("samples", 0) for t in topics), sum(t.get("seq_gaps", 0) for t in topics),
-            m.get("format", "?"))
+        samples += int(s or 0)
+        gaps += int(g or 0)
+    return samples, gaps, fmt
 
 
 def remove_recording(rec):
-    """REC and its parts (REC.1.db, ...), WAL and shared-memory files, or the CSV folder."""
-    if os.path.isdir(rec):
-        shutil.rmtree(rec)
-        return
+    """REC and its parts (REC.1.db, ...), WAL and shared-memory files."""
     for part in wmr_plot.recording_parts(rec) if os.path.exists(rec) else []:
         for f in (part, part + "-wal", part + "-shm"):
             if os.path.exists(f):
@@ -180,28 +174,11 @@ def run_one(entry, i, n, a, out):
     if res["json"] is not None:
         figs = os.path.join(out, "figures", name)
         try:
-            if os.path.isfile(rec):
-                run = wmr_plot.load_recording(rec)
-                res["recording"] = "sqlite"
-            elif os.path.isdir(rec):
-                # The recorder before the SQLite format writes a folder of CSVs; wmr-run rebuilt
-                # the run's trace from it into REC/<task name>.csv: plot that.
-                csvs = sorted(f for f in os.listdir(rec) if f.endswith(".csv"))
-                if not csvs:
-                    raise wmr_plot.InputError(f"{rec}: a CSV recording folder without the trace "
-                                              f"CSV wmr-run writes")
-                run = wmr_plot.load_csv(os.path.join(rec, csvs[0]), 0.3, 0.5)
-                res["recording"] = "csv"
-                res["notes"].append("recorded by the CSV recorder (not yet the SQLite format of "
-                                    "docs/TELEMETRY.md): figures from the trace wmr-run rebuilt "
-                                    "from it; saturation lines drawn at the default 0.3 m/s, "
-                                    "0.5 rad/s")
-            else:
-                raise wmr_plot.InputError(f"{rec}: wmr-run left no recording")
+            run = wmr_plot.load_recording(rec)
             res["warnings"] = run.warnings
             res["figures"] = wmr_plot.plot(run, figs, strobe, f"{scenario} / {law}")
             res["samples"], res["gaps"], res["format"] = recording_stats(rec)
-        except (wmr_plot.InputError, OSError, ValueError) as e:
+        except (wmr_plot.InputError, OSError, ValueError, sqlite3.DatabaseError) as e:
             res["problems"].append(f"figures: {e}")
     if res["json"] is not None:
         sim = subprocess.run([a.wmr_sim, "--task", task, "--json", "--profile", a.profile],

@@ -160,9 +160,15 @@ def check_sqlite_file(path):
                          f"of {page} bytes ({page * pages} bytes)")
 
 
+def uri(path):
+    """Read-only; immutable when no WAL is beside it (a finished recording: then SQLite leaves no
+    -wal and -shm files behind), else it reads the WAL of a recorder still running or killed."""
+    return f"file:{path}?mode=ro" + ("" if os.path.exists(path + "-wal") else "&immutable=1")
+
+
 def connect(path):
     try:
-        db = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
+        db = sqlite3.connect(uri(path), uri=True)
         check = [r[0] for r in db.execute("PRAGMA quick_check").fetchall()]
     except sqlite3.DatabaseError as e:
         raise InputError(f"{path}: cannot read the recording (truncated or corrupt?): {e}")

@@ -114,7 +114,7 @@ def recording_stats(rec):
     samples = gaps = 0
     fmt = "?"
     for part in wmr_plot.recording_parts(rec):
-        db = sqlite3.connect(f"file:{part}?mode=ro", uri=True)
+        db = sqlite3.connect(wmr_plot.uri(part), uri=True)
         try:
             s, g = db.execute("SELECT sum(samples), sum(seq_gaps) FROM topics").fetchone()
             fmt = db.execute("SELECT value FROM metadata WHERE key='format'").fetchone()[0]
@@ -126,11 +126,33 @@ def recording_stats(rec):
 
 
 def remove_recording(rec):
-    """REC and its parts (REC.1.db, ...), WAL and shared-memory files."""
+    """REC and its parts (REC.1.db, ...), WAL and shared-memory files, and kept attempts."""
+    stem = rec[:-3]
+    folder = os.path.dirname(rec)
+    for f in os.listdir(folder):
+        if f.startswith(os.path.basename(stem) + ".attempt"):
+            os.remove(os.path.join(folder, f))
     for part in wmr_plot.recording_parts(rec) if os.path.exists(rec) else []:
         for f in (part, part + "-wal", part + "-shm"):
             if os.path.exists(f):
                 os.remove(f)
+
+
+def keep_attempt(rec, log, attempt):
+    """Moves a broken attempt's recording (every part, its WAL) and log to NAME.attemptN.*."""
+    kept = []
+    stem = rec[:-3]
+    if os.path.exists(rec):
+        for k, part in enumerate(wmr_plot.recording_parts(rec)):
+            dest = f"{stem}.attempt{attempt}" + (f".{k}" if k else "") + ".db"
+            for suffix in ("", "-wal", "-shm"):
+                if os.path.exists(part + suffix):
+                    os.replace(part + suffix, dest + suffix)
+            kept.append(dest)
+    dest = f"{stem}.attempt{attempt}.log"
+    os.replace(log, dest)
+    kept.append(dest)
+    return kept
 
 
 def run_one(entry, i, n, a, out):
@@ -155,9 +177,12 @@ def run_one(entry, i, n, a, out):
             p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=lf, text=True)
         if p.returncode in (0, 1) or attempt == a.retries:
             break
-        # The run broke (a component died, the recording lacks a sample, ...): say so, again.
+        # The run broke (a component died, the recording lacks a sample, ...): say so, keep its
+        # recording and log beside (wmr-run never overwrites a recording), run again.
+        kept = keep_attempt(rec, log, attempt + 1)
         res["notes"].append(f"attempt {attempt + 1} broke (wmr-run exit {p.returncode}): "
-                            f"{tail(log, 3).strip()}; run again")
+                            f"{tail(kept[-1], 3).strip()}; kept as "
+                            f"{', '.join(os.path.basename(k) for k in kept)}; run again")
         progress(i - 1, n, f"{scenario} {law}: attempt {attempt + 1} broke "
                            f"(exit {p.returncode}), again ...")
     res["wall_s"] = time.monotonic() - t0

@@ -57,6 +57,28 @@ for run in forward_parking_polar eight_matched_dfl; do
   [[ "$(head -c 15 "$R/runs/$run.db")" == "SQLite format 3" ]] || fail_keep "runs/$run.db is not an SQLite recording"
   grep -q "^- \`$run\`: .*, 0 seq gaps (wmr-recording/1)" "$R/report.md" || fail_keep "report.md lacks $run's recording line"
 done
+# wmr plot reads each real recording as the in-process simulator's trace of the same task: every
+# period, the same step, truth, odometry, reference (trajectory or goal) and commands.
+for run in forward_parking_polar eight_matched_dfl; do
+  "$BIN/wmr-sim" --task "$ROOT/deploy/tasks/paper/$run.yaml" --profile ideal --out "$WORK/sim" >/dev/null
+done
+/usr/bin/python3 - "$ROOT/tools/plot" "$R/runs" "$WORK/sim" <<'PY' || fail_keep "a recording does not read as the simulator's trace"
+import csv, sys
+sys.path.insert(0, sys.argv[1])
+import wmr_plot
+for run in ("forward_parking_polar", "eight_matched_dfl"):
+    r = wmr_plot.load(f"{sys.argv[2]}/{run}.db")
+    rows = list(csv.DictReader(open(f"{sys.argv[3]}/{run}.csv")))
+    assert len(r.t) == len(rows), (run, len(r.t), len(rows))
+    for i, row in enumerate(rows):
+        assert r.step[i] == int(row["step"]), (run, i)
+        for got, col in ((r.t, "t"), (r.x, "x"), (r.y, "y"), (r.th, "theta"), (r.xe, "x_est"),
+                         (r.ye, "y_est"), (r.xr, "x_ref"), (r.yr, "y_ref"), (r.thr, "theta_ref"),
+                         (r.v, "v_cmd"), (r.w, "omega_cmd")):
+            want = float(row[col])  # the CSV has 9 significant digits
+            assert abs(got[i] - want) <= 1e-8 * max(1.0, abs(want)), (run, i, col, got[i], want)
+    print(f"{run}: {len(rows)} periods read as the simulator's trace")
+PY
 # Self-contained HTML: the figures embedded (12 PNG), no external resource but the SVG links.
 [[ $(grep -o 'src=.data:image/png;base64,' "$R/report.html" | wc -l) -eq 12 ]] ||
   fail_keep "report.html does not embed the 12 PNG figures"

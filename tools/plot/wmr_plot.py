@@ -437,7 +437,9 @@ def plot(r, out, strobe=2.0, title=None):
     title = title or os.path.splitext(os.path.basename(r.source))[0]
     t = r.t
     written = []
-    ref_label = "reference" if r.tracking else "goal"
+    kinds = {k for k in r.kind if k != "wait"}
+    ref_label = {frozenset({"track"}): "reference",
+                 frozenset({"posture"}): "goal"}.get(frozenset(kinds), "reference / goal")
 
     fig, axes = plt.subplots(3, 1, figsize=(7, 6.5), sharex=True)
     for ax, (tr, od, rf, lab) in zip(axes, ((r.x, r.xe, r.xr, "x (m)"), (r.y, r.ye, r.yr, "y (m)"),
@@ -452,8 +454,11 @@ def plot(r, out, strobe=2.0, title=None):
     save(fig, out, "states", written)
 
     fig, ax = plt.subplots(figsize=(6, 6))
-    if r.tracking:
-        ax.plot(r.xr, r.yr, ":", color="gray", label="reference")
+    if r.tracking:  # the trajectory only: a posture step's "reference" is its goal (the crosses)
+        track = [k == "track" for k in r.kind]
+        ax.plot([x if tr else NAN for x, tr in zip(r.xr, track)],
+                [y if tr else NAN for y, tr in zip(r.yr, track)], ":", color="gray",
+                label="reference")
     for k, (gx, gy, _gth, _lab) in enumerate(r.goals):
         ax.plot([gx], [gy], "kx", ms=9, label="goal / via point" if k == 0 else None)
     ax.plot(r.x, r.y, "-", color="C0", label="robot (ground truth)")

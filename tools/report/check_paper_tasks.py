@@ -12,7 +12,7 @@ import wmr_report  # noqa: E402
 
 sim = sys.argv[1]
 failures = []
-# 1. The matrix is the one `wmr sim all` runs (wmr-sim scenarios: "NAME  desc" then "    laws: ...").
+# 1. The matrix is the one `wmr sim all` runs (`wmr-sim scenarios`: "NAME  desc", "    laws: ...").
 listed, scenario = [], None
 for line in subprocess.run([sim, "scenarios"], stdout=subprocess.PIPE, text=True,
                            check=True).stdout.splitlines():
@@ -35,7 +35,8 @@ for s, l in matrix:
                                       stdout=subprocess.PIPE, text=True).stdout)
         b = json.loads(subprocess.run([sim, s, "--law", l, "--json", "--profile", profile],
                                       stdout=subprocess.PIPE, text=True).stdout)
-        diff = [k for k in wmr_report.METRICS + ["law", "profile", "period_s"] if a.get(k) != b.get(k)]
+        keys = wmr_report.METRICS + ["law", "profile", "period_s"]
+        diff = [k for k in keys if a.get(k) != b.get(k)]
         ends = [x["ended_by"] for x in a["steps"]], [x["ended_by"] for x in b["steps"]]
         if ends[0] != ends[1]:
             diff.append(f"steps ended by {ends[0]} vs {ends[1]}")

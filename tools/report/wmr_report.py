@@ -23,7 +23,6 @@ import base64
 import datetime
 import html
 import json
-import math
 import os
 import sqlite3
 import subprocess
@@ -261,7 +260,8 @@ def table_rows(results):
         j = r["json"]
         paper = PAPER.get((r["scenario"], r["law"]), "")
         if j is None:
-            rows.append([r["scenario"], r["law"]] + ["–"] * 8 + ["BROKEN: see below", "–", paper])
+            rows.append([r["scenario"], r["law"]] + ["–"] * 8
+                        + ["BROKEN: see below", "–", paper])
             continue
         ok = "ok" if j["ok"] else "step failed: " + "; ".join(
             s["ended_by"] for s in j["steps"] if not s["ok"])
@@ -322,7 +322,8 @@ def checks(results):
                     2.0 <= p["sat_v_s"] <= 3.0 and 2.0 <= p["sat_w_s"] <= 3.0))
     pp = by(results, "parallel_parking", "polar")
     if pp:
-        out.append(("parallel parking, polar: no backup maneuver", f"{pp['inversions']} inversion(s)",
+        out.append(("parallel parking, polar: no backup maneuver",
+                    f"{pp['inversions']} inversion(s)",
                     pp["inversions"] == 0))
     pd = by(results, "parallel_parking", "dfl_posture")
     if pd:
@@ -410,7 +411,8 @@ def write_html(path, a, results, wall, out):
     H = ["<!DOCTYPE html><html><head><meta charset='utf-8'>",
          "<title>wmr report</title><style>",
          "body{font-family:sans-serif;max-width:1300px;margin:auto;padding:1em}",
-         "table{border-collapse:collapse;font-size:90%}td,th{border:1px solid #ccc;padding:3px 6px}",
+         "table{border-collapse:collapse;font-size:90%}",
+         "td,th{border:1px solid #ccc;padding:3px 6px}",
          "th{background:#eee}.ok{color:green}.bad{color:#b00}",
          ".figs img{width:32%;margin:2px;border:1px solid #ddd}</style></head><body>",
          "<h1>wmr report: the paper's experiments on the distributed system</h1><ul>"]

@@ -50,12 +50,17 @@ void RobotCoreConfig::validate() const {
   guard.validate();
 }
 
-RobotCore::RobotCore(const RobotCoreConfig& config, const Pose2& initial_pose)
-    : config_((config.validate(), config)), emulator_(config.emulator, initial_pose) {
+RobotCore::RobotCore(const RobotCoreConfig& config, const Pose2& initial_pose,
+                     std::uint32_t first_period)
+    : config_((config.validate(), config)),
+      emulator_(config.emulator, initial_pose),
+      first_period_(first_period),
+      period_(first_period) {
   baseline_ = emulator_.sample();
   if (config_.uplink) uplink_.emplace(*config_.uplink);
   if (config_.downlink) downlink_.emplace(*config_.downlink);
   inner_ = std::lround(config_.period_s / config_.emulator.inner_period_s);
+  last_command_s_ = time_s();  // the watchdog counts from the first period
 }
 
 RobotCore::Report RobotCore::begin_period() {

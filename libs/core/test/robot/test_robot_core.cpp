@@ -67,6 +67,29 @@ TEST(RobotCore, SilentServerStopsTheWheelsWithinThreePeriods) {
   EXPECT_EQ(r.emulator().wheel_speeds(), WheelSpeeds{});
 }
 
+TEST(RobotCore, ContinuesTheNumberingOfAReplacedRobot) {
+  RobotCore r(ideal(), {}, 100);
+  EXPECT_EQ(r.first_period(), 100u);
+  EXPECT_EQ(r.begin_period().period, 100u);
+  EXPECT_EQ(r.judge(100, {1, 1}), CommandVerdict::kAccepted);
+  EXPECT_EQ(r.judge(99, {1, 1}), CommandVerdict::kAccepted) << "answers the previous robot";
+  EXPECT_EQ(r.judge(97, {1, 1}), CommandVerdict::kStale);
+  r.receive_command(100, {2.0, 2.0}, r.time_s());
+  r.end_period();
+  EXPECT_EQ(r.counters().accepted, 1u);
+  EXPECT_EQ(r.counters().watchdog_stops, 0u) << "the watchdog counts from the first period";
+  for (int k = 0; k < 2; ++k) {
+    (void)r.begin_period();
+    r.end_period();
+  }
+  EXPECT_EQ(r.counters().watchdog_stops, 0u);
+  EXPECT_NE(r.emulator().wheel_speeds(), WheelSpeeds{});
+  (void)r.begin_period();  // period 103: 3 periods without a command
+  r.end_period();
+  EXPECT_EQ(r.counters().watchdog_stops, 1u);
+  EXPECT_EQ(r.emulator().wheel_speeds(), WheelSpeeds{});
+}
+
 TEST(RobotCore, InvalidConfigNamesTheValue) {
   RobotCoreConfig c = ideal();
   c.guard.watchdog_periods = 0;

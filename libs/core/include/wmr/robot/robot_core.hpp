@@ -58,7 +58,11 @@ struct RobotCoreConfig {
 class RobotCore {
  public:
   /// @throws std::invalid_argument if `config` is invalid.
-  RobotCore(const RobotCoreConfig& config, const Pose2& initial_pose);
+  /// `first_period`: the number of the first period (0 for a new run; a robot process that
+  /// replaces another mid-deployment continues the period numbering of the system). The watchdog
+  /// counts from its start, and commands are judged against these numbers.
+  RobotCore(const RobotCoreConfig& config, const Pose2& initial_pose,
+            std::uint32_t first_period = 0);
 
   /// The report of the period that begins now, and when it reaches the server (none: lost).
   struct Report {
@@ -79,6 +83,7 @@ class RobotCore {
   [[nodiscard]] CommandVerdict judge(std::uint32_t seq, const WheelSpeeds& wheels) const;
 
   [[nodiscard]] std::uint32_t period() const { return period_; }
+  [[nodiscard]] std::uint32_t first_period() const { return first_period_; }
   [[nodiscard]] double time_s() const { return static_cast<double>(period_) * config_.period_s; }
   [[nodiscard]] const EncoderSample& baseline() const { return baseline_; }
   [[nodiscard]] const Emulator& emulator() const { return emulator_; }
@@ -99,6 +104,7 @@ class RobotCore {
   std::optional<link::RadioLink> downlink_;
   std::deque<InFlight> in_flight_;
   GuardCounters counters_;
+  std::uint32_t first_period_ = 0;
   std::uint32_t period_ = 0;
   long inner_ = 10;
   double last_command_s_ = 0.0;

@@ -1,2 +1,15 @@
+find_package(nlohmann_json 3 REQUIRED)
 add_executable(wmr-robot main.cpp robot_app.cpp)
-target_link_libraries(wmr-robot PRIVATE wmr_component wmr_warnings)
+target_link_libraries(wmr-robot PRIVATE wmr_component nlohmann_json::nlohmann_json wmr_warnings)
+
+if(WMR_BUILD_TESTS)
+  # A misbehaving controller against the real robot process (test/robot_refusals.sh). Domains
+  # 130-139 are this folder's (components/lockstep_check has 120-129).
+  add_executable(wmr-robot-probe test/robot_probe.cpp)
+  target_link_libraries(wmr-robot-probe PRIVATE wmr_component nlohmann_json::nlohmann_json
+                                                wmr_warnings)
+  add_test(NAME components.robot.refusals
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/robot_refusals.sh
+                   $<TARGET_FILE_DIR:wmr-robot> 130)
+  set_tests_properties(components.robot.refusals PROPERTIES LABELS "components" TIMEOUT 60)
+endif()

@@ -27,6 +27,11 @@ int main(int argc, char** argv) {
             ->capture_default_str();
         app.add_option("--max-periods", o.max_periods, "stop after this many periods (0: none)")
             ->capture_default_str();
+        app.add_flag("--resume", o.resume,
+                     "realtime: replace a robot process mid-deployment: continue the period "
+                     "numbering after the odometry's last pose (waits --match-timeout for it)");
+        app.add_option("--report", o.report_file,
+                       "write the guard's counters, latency and jitter as JSON to FILE at exit");
       },
       [&](wmr::component::Context& ctx) { return wmr::robot_app::run(ctx, o); });
 }

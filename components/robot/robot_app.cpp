@@ -2,10 +2,15 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include "wmr/bus/bus.hpp"
 #include "wmr/component/convert.hpp"
@@ -20,12 +25,38 @@ using std::chrono::steady_clock;
 
 constexpr auto kPoll = std::chrono::milliseconds(20);
 
+/// median, p99 and max of `v` (µs) as JSON; nulls when empty.
+nlohmann::json summary_us(std::vector<double> v) {
+  nlohmann::json j;
+  j["count"] = v.size();
+  if (v.empty()) {
+    j["median"] = nullptr;
+    j["p99"] = nullptr;
+    j["max"] = nullptr;
+    return j;
+  }
+  std::sort(v.begin(), v.end());
+  // Nearest rank: the smallest value with at least q of the samples at or below it.
+  auto rank = [&](double q) {
+    const auto i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+    return v[std::clamp<std::size_t>(i, 1, v.size()) - 1];
+  };
+  j["median"] = rank(0.5);
+  j["p99"] = rank(0.99);
+  j["max"] = v.back();
+  return j;
+}
+
+double to_us(steady_clock::duration d) {
+  return std::chrono::duration<double, std::micro>(d).count();
+}
+
 class RobotApp {
  public:
-  RobotApp(Context& ctx, const RobotOptions& o)
+  RobotApp(Context& ctx, const RobotOptions& o, std::uint32_t first_period)
       : ctx_(ctx),
         options_(o),
-        core_(sim::robot_config(ctx.run_config), o.initial_pose),
+        core_(sim::robot_config(ctx.run_config), o.initial_pose, first_period),
         clock_(*ctx.participant, ctx.topic(bus::topics::kClock), bus::qos::kCommand),
         encoders_(*ctx.participant, ctx.topic(bus::topics::kEncoders), ctx.link_qos()),
         truth_(*ctx.participant, ctx.topic(bus::topics::kGroundTruth), bus::qos::kTelemetry),
@@ -43,6 +74,7 @@ class RobotApp {
     const Pose2& p = core_.emulator().true_pose();
     ctx_.log->info("true pose at the start of period {}: {:.17g} {:.17g} {:.17g}", core_.period(),
                    p.x, p.y, p.theta);
+    if (!options_.report_file.empty()) write_report(rc);
     return rc;
   }
 
@@ -88,6 +120,7 @@ class RobotApp {
       bus::EncoderSample e = component::to_message(r.sample, ctx_.options.robot);
       e.seq = r.period;
       e.stamp_ns = stamp;
+      sensed_at_ = steady_clock::now();
       encoders_.write(e);
     }
     truth_.write(component::to_ground_truth(ctx_.options.robot, r.period, stamp,
@@ -140,34 +173,77 @@ class RobotApp {
     const auto period =
         duration_cast<steady_clock::duration>(duration<double>(core_.config().period_s));
     auto next = steady_clock::now();
-    std::uint64_t overruns = 0;
     bus::WheelCommand cmd;
     while (!component::stop_requested()) {
       const std::uint32_t k = core_.period();
       if (end_reached(k)) break;
-      if (options_.max_periods != 0 && k >= options_.max_periods) break;
+      if (options_.max_periods != 0 && k - core_.first_period() >= options_.max_periods) break;
       const robot::RobotCore::Report r = core_.begin_period();
       publish_period(r);
-      // Half a period for the answer, then the newest command is handed to the radio.
-      std::this_thread::sleep_until(next + period / 2);
-      std::optional<bus::WheelCommand> newest;
-      while (wheel_cmd_.take(cmd)) {
-        if (!newest || cmd.seq > newest->seq) newest = cmd;
+      // Every command that arrives within half a period goes to the core (the guard judges each
+      // when it is applied); the wait ends as soon as the answer to this report is in.
+      const double sent_at = r.delivered_at_s.value_or(core_.time_s());
+      const auto answer_by = next + period / 2;
+      bool answered = false;
+      while (!answered) {
+        while (wheel_cmd_.take(cmd)) {
+          core_.receive_command(cmd.seq, component::wheels_of(cmd), sent_at);
+          if (cmd.seq == k && r.delivered_at_s && !answered) {
+            answered = true;
+            latency_us_.push_back(to_us(steady_clock::now() - sensed_at_));
+          }
+        }
+        const auto now = steady_clock::now();
+        if (answered || now >= answer_by || component::stop_requested()) break;
+        wheel_cmd_.wait(answer_by - now);
       }
-      if (newest) {
-        core_.receive_command(newest->seq, component::wheels_of(*newest),
-                              r.delivered_at_s.value_or(core_.time_s()));
-      }
+      if (r.delivered_at_s && !answered) ++unanswered_;
+      const bool served = core_.counters().accepted > 0;
       core_.end_period();
+      if (!served && core_.counters().accepted > 0) {
+        ctx_.log->info("period {}: first command accepted (served)", k);
+      }
       next += period;
       if (steady_clock::now() > next) {
-        ++overruns;
+        ++overruns_;
         next = steady_clock::now();
       }
       std::this_thread::sleep_until(next);
+      wakeup_us_.push_back(to_us(steady_clock::now() - next));
     }
-    ctx_.log->info("real time: {} overruns", overruns);
+    ctx_.log->info("real time: {} overruns, {} reports unanswered within half a period", overruns_,
+                   unanswered_);
     return 0;
+  }
+
+  void write_report(int rc) {
+    const robot::GuardCounters& c = core_.counters();
+    const Pose2& p = core_.emulator().true_pose();
+    nlohmann::json j;
+    j["robot"] = ctx_.options.robot;
+    j["mode"] = component::to_string(ctx_.options.mode);
+    j["exit_code"] = rc;
+    j["first_period"] = core_.first_period();
+    j["next_period"] = core_.period();
+    j["periods"] = core_.period() - core_.first_period();
+    j["commands"] = {{"accepted", c.accepted},
+                     {"non_finite", c.non_finite},
+                     {"out_of_range", c.out_of_range},
+                     {"out_of_sequence", c.out_of_sequence},
+                     {"stale", c.stale},
+                     {"watchdog_stops", c.watchdog_stops}};
+    j["radio_frames_lost"] = core_.frames_lost();
+    j["true_pose"] = {{"x", p.x}, {"y", p.y}, {"theta", p.theta}};
+    if (ctx_.options.mode == component::Mode::kRealtime) {
+      j["period_s"] = core_.config().period_s;
+      j["overruns"] = overruns_;
+      j["unanswered"] = unanswered_;
+      j["sense_to_actuate_us"] = summary_us(latency_us_);
+      j["wakeup_jitter_us"] = summary_us(wakeup_us_);
+    }
+    std::ofstream f(options_.report_file);
+    f << j.dump(2) << "\n";
+    if (!f) ctx_.log->error("--report {}: cannot write", options_.report_file);
   }
 
   Context& ctx_;
@@ -179,7 +255,32 @@ class RobotApp {
   bus::Reader<bus::WheelCommand> wheel_cmd_;
   bus::Reader<bus::Task> task_;
   std::optional<std::uint32_t> idle_from_;
+  steady_clock::time_point sensed_at_{};  ///< when the newest encoders{k} was written
+  std::vector<double> latency_us_;        ///< real time: encoders{k} → wheel_cmd{k} applied
+  std::vector<double> wakeup_us_;         ///< real time: wake-up − deadline
+  std::uint64_t overruns_ = 0;
+  std::uint64_t unanswered_ = 0;
 };
+
+/// --resume: the period after the odometry's newest pose (transient local), waiting for it.
+std::uint32_t resume_period(Context& ctx, const RobotOptions& o) {
+  bus::Reader<bus::Pose> pose(*ctx.participant, ctx.topic(bus::topics::kPose), bus::qos::kState);
+  const auto deadline = steady_clock::now() + std::chrono::duration_cast<steady_clock::duration>(
+                                                  std::chrono::duration<double>(o.match_timeout_s));
+  bus::Pose m;
+  std::optional<std::uint32_t> newest;
+  while (!component::stop_requested() && steady_clock::now() < deadline) {
+    while (pose.take(m)) newest = std::max(newest.value_or(m.seq), m.seq);
+    if (newest) break;
+    pose.wait(kPoll);
+  }
+  if (!newest) {
+    throw std::runtime_error("--resume: no " + ctx.topic(bus::topics::kPose) + " in " +
+                             std::to_string(o.match_timeout_s) + " s (is the odometry running?)");
+  }
+  ctx.log->info("resuming after pose {{{}}}: first period {}", *newest, *newest + 1);
+  return *newest + 1;
+}
 
 }  // namespace
 
@@ -194,7 +295,19 @@ int run(Context& ctx, const RobotOptions& options) {
   if (const std::string why = check_driver(options.driver); !why.empty()) {
     throw std::invalid_argument("--driver " + why);
   }
-  RobotApp app(ctx, options);
+  if (options.resume && ctx.options.mode != component::Mode::kRealtime) {
+    throw std::invalid_argument("--resume: only in --mode realtime (lockstep starts at period 0)");
+  }
+  std::uint32_t first = 0;
+  if (options.resume) {
+    try {
+      first = resume_period(ctx, options);
+    } catch (const std::runtime_error& e) {
+      ctx.log->error("{}", e.what());
+      return 1;
+    }
+  }
+  RobotApp app(ctx, options, first);
   return app.run();
 }
 

@@ -13,7 +13,14 @@
 /// Lockstep (docs/COMPONENTS.md): for k = 0, 1, …: begin_period(); publish clock{k, measured},
 /// encoders{k} if delivered and ground_truth{k}; if delivered wait for wheel_cmd{k} and
 /// receive_command(); end_period(). Stops at an idle task with start_period ≤ k, or on a signal.
-/// Real time: the same at 20 Hz on absolute deadlines, applying the newest command.
+/// Real time: the same at 20 Hz on absolute deadlines; every command that arrives within half a
+/// period is handed to the core (the guard judges each), and the wait ends as soon as the answer
+/// to the period's report (wheel_cmd{k}) is in. The robot measures, on its monotonic clock, the
+/// sense-to-actuate latency (encoders{k} written → wheel_cmd{k} handed to the core; the emulated
+/// radio's delay is not in it) and its wake-up jitter (wake-up − absolute deadline).
+/// `--resume` (real time): a robot process that replaces another one continues the system's
+/// period numbering after the last `pose` of the odometry. `--report FILE`: the counters and
+/// those measurements as JSON at exit.
 
 #include <cstdint>
 #include <string>
@@ -31,6 +38,9 @@ struct RobotOptions {
   /// Lockstep: give up when a wheel command does not come for this long (0: wait forever).
   double command_timeout_s = 10.0;
   std::uint32_t max_periods = 0;  ///< stop after this many periods (0: no limit)
+  /// Real time: continue after the newest `<robot>/pose` (a robot process replacing another).
+  bool resume = false;
+  std::string report_file;  ///< written at exit (JSON) when not empty
 };
 
 /// Empty if `driver` is available in this build, else why not (listing those that are).

@@ -94,8 +94,13 @@ int run(component::Context& ctx) {
       const int writers = clocks.matched();
       if (writers > 0) had_writer = true;
       if (had_writer && writers == 0) {
-        ctx.log->info("the clock writer left");
-        break;
+        if (ctx.options.mode == component::Mode::kLockstep) {
+          ctx.log->info("the clock writer left");
+          break;
+        }
+        // Real time: the robot process may be replaced (wmr-robot --resume); wait for the next.
+        ctx.log->info("the clock writer left: waiting for another one");
+        had_writer = false;
       }
       clocks.wait(std::chrono::milliseconds(20));
     }

@@ -13,3 +13,11 @@ if(WMR_BUILD_TESTS)
                    $<TARGET_FILE_DIR:wmr-robot> 130)
   set_tests_properties(components.robot.refusals PROPERTIES LABELS "components" TIMEOUT 60)
 endif()
+if(WMR_BUILD_TESTS)
+  # A robot process replaced mid-deployment (real time, two robots on one controller).
+  add_test(NAME components.robot.swap
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/robot_swap.sh
+                   $<TARGET_FILE_DIR:wmr-robot> 131
+                   ${PROJECT_SOURCE_DIR}/deploy/tasks/forward_parking_polar.yaml)
+  set_tests_properties(components.robot.swap PROPERTIES LABELS "components" TIMEOUT 90)
+endif()

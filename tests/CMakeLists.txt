@@ -1,7 +1,9 @@
 # Multi-process system tests (label "system"): the six processes of components/ launched by
 # wmr-run (tools/run) and wmr-launch (tools/launch), checked against the in-process simulator.
 # Scripts in system/; each test has its own DDS domain id, 200..231 (components/lockstep_check has
-# 120..129, libs/bus 1..109, wmr-run picks free ones in 150..199), and removes the Fast DDS
+# 120..129, components/robot 130..139 (130 refusals, 131 swap, 132 the bench_realtime smoke of
+# tools/bench, 133 free for hand runs), libs/bus 1..109, wmr-bench-realtime picks free ones in
+# 140..149 and wmr-run in 150..199), and removes the Fast DDS
 # /dev/shm files its processes would leave (failing if there were any).
 set(WMR_SYSTEM_TARGETS wmr-sim wmr-run wmr-launch wmr-robot wmr-odometry wmr-planner wmr-controller
                        wmr-supervisor wmr-recorder)

@@ -16,6 +16,7 @@ add_subdirectory(launch)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/run/CMakeLists.txt)
   add_subdirectory(run)
 endif()
+add_subdirectory(bench)
 
 if(WMR_BUILD_TESTS)
   # The figure set of a run: 6 figures x (PNG, SVG), each PNG with real content.

@@ -27,6 +27,10 @@ int main(int argc, char** argv) {
             ->capture_default_str();
         app.add_option("--max-periods", o.max_periods, "stop after this many periods (0: none)")
             ->capture_default_str();
+        app.add_option("--max-served-periods", o.max_served_periods,
+                       "realtime: stop this many periods after the first accepted command (0: "
+                       "none)")
+            ->capture_default_str();
         app.add_flag("--resume", o.resume,
                      "realtime: replace a robot process mid-deployment: continue the period "
                      "numbering after the odometry's last pose (waits --match-timeout for it)");

@@ -178,6 +178,10 @@ class RobotApp {
       const std::uint32_t k = core_.period();
       if (end_reached(k)) break;
       if (options_.max_periods != 0 && k - core_.first_period() >= options_.max_periods) break;
+      if (options_.max_served_periods != 0 && served_from_ &&
+          k - *served_from_ >= options_.max_served_periods) {
+        break;
+      }
       const robot::RobotCore::Report r = core_.begin_period();
       publish_period(r);
       // Every command that arrives within half a period goes to the core (the guard judges each
@@ -197,10 +201,13 @@ class RobotApp {
         if (answered || now >= answer_by || component::stop_requested()) break;
         wheel_cmd_.wait(answer_by - now);
       }
-      if (r.delivered_at_s && !answered) ++unanswered_;
-      const bool served = core_.counters().accepted > 0;
+      if (r.delivered_at_s && !answered) {
+        ++unanswered_;
+        if (served_from_) ++unanswered_served_;
+      }
       core_.end_period();
-      if (!served && core_.counters().accepted > 0) {
+      if (!served_from_ && core_.counters().accepted > 0) {
+        served_from_ = k;
         ctx_.log->info("period {}: first command accepted (served)", k);
       }
       next += period;
@@ -238,6 +245,8 @@ class RobotApp {
       j["period_s"] = core_.config().period_s;
       j["overruns"] = overruns_;
       j["unanswered"] = unanswered_;
+      j["unanswered_once_served"] = unanswered_served_;
+      j["served_from_period"] = served_from_ ? nlohmann::json(*served_from_) : nlohmann::json();
       j["sense_to_actuate_us"] = summary_us(latency_us_);
       j["wakeup_jitter_us"] = summary_us(wakeup_us_);
     }
@@ -260,6 +269,8 @@ class RobotApp {
   std::vector<double> wakeup_us_;         ///< real time: wake-up − deadline
   std::uint64_t overruns_ = 0;
   std::uint64_t unanswered_ = 0;
+  std::uint64_t unanswered_served_ = 0;       ///< of those, after the first accepted command
+  std::optional<std::uint32_t> served_from_;  ///< real time: the first accepted command's period
 };
 
 /// --resume: the period after the odometry's newest pose (transient local), waiting for it.

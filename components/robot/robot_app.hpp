@@ -38,6 +38,8 @@ struct RobotOptions {
   /// Lockstep: give up when a wheel command does not come for this long (0: wait forever).
   double command_timeout_s = 10.0;
   std::uint32_t max_periods = 0;  ///< stop after this many periods (0: no limit)
+  /// Real time: stop this many periods after the first accepted command (0: no limit).
+  std::uint32_t max_served_periods = 0;
   /// Real time: continue after the newest `<robot>/pose` (a robot process replacing another).
   bool resume = false;
   std::string report_file;  ///< written at exit (JSON) when not empty

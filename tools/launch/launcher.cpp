@@ -12,6 +12,7 @@
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <set>
 #include <system_error>
@@ -111,7 +112,48 @@ struct Child {
   bool running = false;
   int status = 0;
   bool killed = false;
+  long vm_hwm_kib = 0;  ///< the newest VmHWM seen
+  double user_s = 0.0;
+  double sys_s = 0.0;
 };
+
+/// VmHWM of /proc/PID/status in KiB (0: none, e.g. a zombie).
+long read_vm_hwm_kib(pid_t pid) {
+  std::FILE* f = std::fopen(("/proc/" + std::to_string(pid) + "/status").c_str(), "r");
+  if (f == nullptr) return 0;
+  char line[256];
+  long kib = 0;
+  while (std::fgets(line, sizeof line, f) != nullptr) {
+    if (std::sscanf(line, "VmHWM: %ld kB", &kib) == 1) break;
+  }
+  std::fclose(f);
+  return kib;
+}
+
+/// utime and stime (fields 14 and 15) of /proc/PID/stat, in s. False if unreadable.
+bool read_cpu_times(pid_t pid, double& user_s, double& sys_s) {
+  std::FILE* f = std::fopen(("/proc/" + std::to_string(pid) + "/stat").c_str(), "r");
+  if (f == nullptr) return false;
+  char buf[1024];
+  const std::size_t n = std::fread(buf, 1, sizeof buf - 1, f);
+  std::fclose(f);
+  buf[n] = '\0';
+  // The command name (field 2) is in parentheses and may contain spaces: parse after the last ')'.
+  const char* p = std::strrchr(buf, ')');
+  if (p == nullptr) return false;
+  unsigned long utime = 0;
+  unsigned long stime = 0;
+  // Fields 3..15 after ")": state ppid pgrp session tty tpgid flags minflt cminflt majflt cmajflt
+  // utime stime.
+  if (std::sscanf(p + 1, " %*c %*d %*d %*d %*d %*d %*u %*u %*u %*u %*u %lu %lu", &utime, &stime) !=
+      2) {
+    return false;
+  }
+  const double tick = static_cast<double>(::sysconf(_SC_CLK_TCK));
+  user_s = static_cast<double>(utime) / tick;
+  sys_s = static_cast<double>(stime) / tick;
+  return true;
+}
 
 void emit(const LaunchOptions& o, std::size_t width, const std::string& name,
           const std::string& line) {
@@ -350,6 +392,16 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
     }
     for (auto& c : children) {
       if (!c.running) continue;
+      if (o.stats != nullptr) {
+        // Peak RSS while it runs; CPU times once it exited, before it is reaped.
+        c.vm_hwm_kib = std::max(c.vm_hwm_kib, read_vm_hwm_kib(c.pid));
+        siginfo_t info{};
+        if (::waitid(P_PID, static_cast<id_t>(c.pid), &info, WEXITED | WNOHANG | WNOWAIT) != 0 ||
+            info.si_pid != c.pid) {
+          continue;  // still running
+        }
+        read_cpu_times(c.pid, c.user_s, c.sys_s);
+      }
       int status = 0;
       const pid_t r = ::waitpid(c.pid, &status, WNOHANG);
       if (r != c.pid) continue;
@@ -407,6 +459,11 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
     }
     if (c.fd >= 0) ::close(c.fd);
     c.fd = -1;
+  }
+  if (o.stats != nullptr) {
+    for (const auto& c : children) {
+      o.stats->push_back({c.name, c.pid, c.user_s, c.sys_s, c.vm_hwm_kib, c.status});
+    }
   }
   const bool any_signalled = std::any_of(children.begin(), children.end(), [](const Child& c) {
     return c.pid > 0 && WIFSIGNALED(c.status);

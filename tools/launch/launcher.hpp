@@ -13,6 +13,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "launch/deployment.hpp"
 
@@ -20,6 +21,18 @@ namespace wmr::launch {
 
 inline constexpr int kComponentDied = 3;
 inline constexpr int kInterrupted = 130;
+
+/// What a component cost (LaunchOptions::stats): CPU time from /proc/PID/stat (utime, stime) read
+/// when it has exited but is not yet reaped, and its peak resident set (VmHWM of
+/// /proc/PID/status), sampled every 50 ms while it runs (a zombie has none).
+struct ProcessStats {
+  std::string name;
+  int pid = -1;
+  double user_s = 0.0;
+  double sys_s = 0.0;
+  long vm_hwm_kib = 0;
+  int status = 0;  ///< as waitpid reports it
+};
 
 struct LaunchOptions {
   /// Where relative executable names are looked up first (then PATH): the launcher's own folder.
@@ -29,6 +42,7 @@ struct LaunchOptions {
   std::map<std::string, std::string> backend_of;  ///< component name → backend
   std::FILE* out = stdout;                        ///< where the prefixed lines go
   bool echo = true;                               ///< false: component output is dropped
+  std::vector<ProcessStats>* stats = nullptr;     ///< filled per component when given
 };
 
 /// Checks that every executable exists, then runs the deployment to its end (see the file

@@ -121,6 +121,7 @@ class RobotApp {
       e.seq = r.period;
       e.stamp_ns = stamp;
       sensed_at_ = steady_clock::now();
+      sensed_wall_ = std::chrono::system_clock::now();
       encoders_.write(e);
     }
     truth_.write(component::to_ground_truth(ctx_.options.robot, r.period, stamp,
@@ -190,11 +191,23 @@ class RobotApp {
       const auto answer_by = next + period / 2;
       bool answered = false;
       while (!answered) {
-        while (wheel_cmd_.take(cmd)) {
+        bus::SampleInfo info;
+        while (wheel_cmd_.take(cmd, &info)) {
           core_.receive_command(cmd.seq, component::wheels_of(cmd), sent_at);
           if (cmd.seq == k && r.delivered_at_s && !answered) {
             answered = true;
             latency_us_.push_back(to_us(steady_clock::now() - sensed_at_));
+            // Split by the command's source timestamp (CLOCK_REALTIME of the writer, this host):
+            // encoders{k} written → wheel_cmd{k} written (odometry, controller and two hops),
+            // and the last hop.
+            const auto written = std::chrono::system_clock::time_point(
+                std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                    std::chrono::nanoseconds(info.source_timestamp_ns)));
+            upstream_us_.push_back(
+                std::chrono::duration<double, std::micro>(written - sensed_wall_).count());
+            last_hop_us_.push_back(std::chrono::duration<double, std::micro>(
+                                       std::chrono::system_clock::now() - written)
+                                       .count());
           }
         }
         const auto now = steady_clock::now();
@@ -248,6 +261,8 @@ class RobotApp {
       j["unanswered_once_served"] = unanswered_served_;
       j["served_from_period"] = served_from_ ? nlohmann::json(*served_from_) : nlohmann::json();
       j["sense_to_actuate_us"] = summary_us(latency_us_);
+      j["sense_to_command_written_us"] = summary_us(upstream_us_);
+      j["command_hop_us"] = summary_us(last_hop_us_);
       j["wakeup_jitter_us"] = summary_us(wakeup_us_);
     }
     std::ofstream f(options_.report_file);
@@ -266,7 +281,10 @@ class RobotApp {
   std::optional<std::uint32_t> idle_from_;
   steady_clock::time_point sensed_at_{};  ///< when the newest encoders{k} was written
   std::vector<double> latency_us_;        ///< real time: encoders{k} → wheel_cmd{k} applied
-  std::vector<double> wakeup_us_;         ///< real time: wake-up − deadline
+  std::chrono::system_clock::time_point sensed_wall_{};  ///< the same on CLOCK_REALTIME
+  std::vector<double> upstream_us_;  ///< encoders{k} written → wheel_cmd{k} written (source stamp)
+  std::vector<double> last_hop_us_;  ///< wheel_cmd{k} written → applied
+  std::vector<double> wakeup_us_;    ///< real time: wake-up − deadline
   std::uint64_t overruns_ = 0;
   std::uint64_t unanswered_ = 0;
   std::uint64_t unanswered_served_ = 0;       ///< of those, after the first accepted command

@@ -221,6 +221,8 @@ int run(const Options& o) {
   out["wall_s"] = wall;
   out["sense_to_actuate_us"] = robot["sense_to_actuate_us"];
   out["unanswered"] = robot["unanswered_once_served"];
+  out["sense_to_command_written_us"] = robot["sense_to_command_written_us"];
+  out["command_hop_us"] = robot["command_hop_us"];
   out["wakeup_jitter_us"] = robot["wakeup_jitter_us"];
   out["overruns"] = robot["overruns"];
   out["commands"] = robot["commands"];
@@ -259,6 +261,14 @@ int run(const Options& o) {
         lat["count"].dump().c_str(), us(lat["median"]).c_str(), us(lat["p99"]).c_str(),
         us(lat["max"]).c_str(), out["p99_target_met"].get<bool>() ? "met" : "missed",
         out["unanswered"].dump().c_str());
+    const json& up = out["sense_to_command_written_us"];
+    const json& hop = out["command_hop_us"];
+    std::printf(
+        "  of which encoders{k} written -> wheel_cmd{k} written (odometry, controller, 2 hops): "
+        "median %s us, p99 %s us;\n  wheel_cmd hop (written -> applied): median %s us, p99 %s "
+        "us\n",
+        us(up["median"]).c_str(), us(up["p99"]).c_str(), us(hop["median"]).c_str(),
+        us(hop["p99"]).c_str());
     std::printf(
         "period wake-up jitter (wake-up - absolute deadline; robot, the only process looping on "
         "deadlines):\n  %s periods: median %s us, p99 %s us, max %s us; %s overruns\n",

@@ -152,11 +152,15 @@ int supervise(wmr::component::Context& ctx, Options& o) {
                    timed_out ? "timed out (--wall-timeout-s)" : "interrupted",
                    step_name(seq.current()), fixed(wall, 3));
   }
-  // Let the last task reach its readers before the writer goes.
-  const auto linger_end = SteadyClock::now() + std::chrono::duration<double>(o.linger_s);
-  while (SteadyClock::now() < linger_end && !wmr::component::stop_requested()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  // Let the last task and status reach their readers before the writers go: until every reliable
+  // reader acknowledged them, at most --linger-s.
+  const auto linger = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(o.linger_s));
+  const auto linger_start = SteadyClock::now();
+  const bool acked = tasks.wait_for_acks(linger) &&
+                     status_writer.wait_for_acks(linger - (SteadyClock::now() - linger_start));
+  ctx.log->debug("last task {} after {:.3f} s", acked ? "acknowledged" : "not acknowledged",
+                 std::chrono::duration<double>(SteadyClock::now() - linger_start).count());
   if (!seq.done()) return 1;
   std::size_t succeeded = 0;
   for (const auto& r : seq.reports()) succeeded += r.ok ? 1 : 0;
@@ -184,7 +188,9 @@ int main(int argc, char** argv) {
                "task file (deploy/tasks/*.yaml)")
             ->required();
         app.add_option("--task-id", o.task_id, "task id of the messages (default: from the clock)");
-        app.add_option("--linger-s", o.linger_s, "stay this long after the last task is sent")
+        app.add_option("--linger-s", o.linger_s,
+                       "after the last task, wait at most this long for every reader to "
+                       "acknowledge it")
             ->capture_default_str();
         app.add_option("--end-delay-s", o.end_delay_s,
                        "wait this long after the last step's end before the idle task")

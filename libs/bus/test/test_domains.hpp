@@ -32,6 +32,7 @@ enum Domain : std::uint32_t {
   kSuiteLifetime = 18,
   kSuiteFlow = 19,
   kSuiteKeyedInstances = 20,
+  kSuiteAcks = 21,
   kSuiteLast = 39,
   // test_interop.cpp
   kInteropFastToCyclone = 81,

@@ -121,6 +121,20 @@ TEST(BusQos, RadioKeepsOnlyTheLatestCommand) {
   EXPECT_EQ(got[0].seq, 10u);
 }
 
+TEST(BusQos, WaitForAcksReturnsOnceTheReaderHasEverySample) {
+  auto pub = participant(kSuiteAcks, "pub");
+  auto sub = participant(kSuiteAcks, "sub");
+  Reader<Task> reader(*sub, "suite/task", qos::kCommand);
+  Writer<Task> writer(*pub, "suite/task", qos::kCommand);
+  ASSERT_TRUE(writer.wait_for_match(1, 5s));
+  ASSERT_TRUE(reader.wait_for_match(1, 5s));
+  constexpr int kCount = 20;
+  for (int i = 0; i < kCount; ++i) ASSERT_EQ(writer.write(make_sample<Task>(i)), WriteResult::kOk);
+  ASSERT_TRUE(writer.wait_for_acks(5s));
+  // Acknowledged: every sample is in the reader's history already, with no waiting.
+  EXPECT_EQ(take_all(reader).size(), static_cast<std::size_t>(kCount));
+}
+
 TEST(BusQos, StateLateJoinerGetsTheLastValue) {
   auto pub = participant(kSuiteLateJoiner, "pub");
   Writer<Pose> writer(*pub, "suite/pose", qos::kState);

@@ -284,6 +284,10 @@ class CycloneWriter final : public detail::WriterBackend {
     if (rc == DDS_RETCODE_TIMEOUT) return WriteResult::kTimeout;
     return WriteResult::kError;
   }
+  bool wait_for_acks(std::chrono::nanoseconds timeout) noexcept override {
+    return dds_wait_for_acks(writer_, static_cast<dds_duration_t>(timeout.count())) ==
+           DDS_RETCODE_OK;
+  }
   [[nodiscard]] EndpointStatus status() const override { return state_.snapshot(); }
   void set_event_handler(EventHandler h) override { state_.set_handler(std::move(h)); }
 

@@ -266,6 +266,7 @@ class FastWriter final : public detail::WriterBackend, private dds::DataWriterLi
     if (rc == ReturnCode_t::RETCODE_TIMEOUT) return WriteResult::kTimeout;
     return WriteResult::kError;
   }
+  bool wait_for_acks(std::chrono::nanoseconds timeout) noexcept override;
   [[nodiscard]] EndpointStatus status() const override { return state_.snapshot(); }
   void set_event_handler(EventHandler h) override { state_.set_handler(std::move(h)); }
 
@@ -306,6 +307,11 @@ Duration_t to_duration(std::chrono::nanoseconds d) {
   const auto s = std::min<std::int64_t>(d.count() / 1'000'000'000, 0x7fffffff);
   return Duration_t(static_cast<std::int32_t>(s),
                     static_cast<std::uint32_t>(d.count() % 1'000'000'000));
+}
+
+template <class T>
+bool FastWriter<T>::wait_for_acks(std::chrono::nanoseconds timeout) noexcept {
+  return writer_->wait_for_acknowledgments(to_duration(timeout)) == ReturnCode_t::RETCODE_OK;
 }
 
 template <class T>

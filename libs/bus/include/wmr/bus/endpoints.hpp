@@ -37,6 +37,12 @@ class Writer {
   /// Sends `message`. Thread-safe, does not throw. Allocation: none for types without sequences.
   WriteResult write(const T& message) noexcept { return impl_->write(&message); }
 
+  /// Blocks until every matched reliable reader acknowledged every sample written so far (true),
+  /// or `timeout` passed (false). Best-effort readers do not acknowledge: they do not count.
+  bool wait_for_acks(std::chrono::nanoseconds timeout) noexcept {
+    return impl_->wait_for_acks(timeout);
+  }
+
   [[nodiscard]] EndpointStatus status() const { return impl_->status(); }
   [[nodiscard]] std::int32_t matched() const { return impl_->status().matched; }
   /// Polls until at least `count` readers matched; false on time-out.

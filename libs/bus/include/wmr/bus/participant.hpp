@@ -117,6 +117,8 @@ class WriterBackend {
  public:
   virtual ~WriterBackend() = default;
   virtual WriteResult write(const void* message) noexcept = 0;
+  /// True once every matched reliable reader acknowledged every sample written (false: time-out).
+  virtual bool wait_for_acks(std::chrono::nanoseconds timeout) noexcept = 0;
   [[nodiscard]] virtual EndpointStatus status() const = 0;
   virtual void set_event_handler(EventHandler handler) = 0;
 };

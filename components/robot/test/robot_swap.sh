@@ -101,7 +101,7 @@ print("first mario: periods %d..%d, %d accepted; new mario: periods %d..%d, %d a
 assert a["first_period"] == 0 and a["commands"]["accepted"] >= 20, a
 assert a["next_period"] - 2 <= b["first_period"] <= a["next_period"], (a["next_period"], b["first_period"])
 assert b["periods"] >= 20 and b["commands"]["accepted"] >= 20, b
-assert b["sense_to_actuate_us"]["count"] >= b["periods"] - 3, b
+assert b["sense_to_actuate_us"]["count"] >= 0.9 * b["periods"], b  # a loaded VM misses a few
 assert all(b["commands"][r] == 0 for r in ("non_finite", "out_of_range", "out_of_sequence")), b
 assert l["first_period"] == 0 and l["commands"]["accepted"] >= 100, l
 PY

@@ -23,6 +23,7 @@ if(TARGET wmr_telemetry)
   add_executable(wmr-recording-check plot/recording_check.cpp)
   target_link_libraries(wmr-recording-check PRIVATE wmr_telemetry wmr_warnings)
 endif()
+add_subdirectory(bench)
 
 if(WMR_BUILD_TESTS)
   # The figure set of a run: 6 figures x (PNG, SVG), each PNG with real content.

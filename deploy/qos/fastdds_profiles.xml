@@ -101,6 +101,10 @@
           <announcement_period><sec>0</sec><nanosec>500000000</nanosec></announcement_period>
         </liveliness>
       </qos>
+      <times>
+        <!-- a lost or late-joining sample is repaired within 10 ms, not the default 3 s -->
+        <heartbeatPeriod><sec>0</sec><nanosec>10000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
 
     <!-- telemetry: reliable, keep last 200 (10 s at 20 Hz): the recorder loses nothing at nominal rates. -->

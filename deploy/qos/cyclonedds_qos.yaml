@@ -64,13 +64,14 @@ profiles:
     lifespan_ms: infinite
     liveliness: automatic
     lease_ms: infinite
-  # Reliable, keep all, volatile, no deadline or lifespan: every per-period topic in lockstep mode.
-  # Nothing is dropped (a lost command stalls the handshake, a lost sample leaves the recording
-  # incomplete); a slow reader slows the run instead. The radio is modelled in the emulator.
+  # Reliable, keep all, transient local, no deadline or lifespan: every per-period topic in lockstep
+  # mode. Nothing is dropped (a lost command stalls the handshake, a lost sample leaves the recording
+  # incomplete); a slow reader slows the run instead; a reader matched a moment late still gets the
+  # first samples. The radio is modelled in the emulator.
   lockstep:
     reliability: reliable
     history: keep_all
-    durability: volatile
+    durability: transient_local
     deadline_ms: infinite
     lifespan_ms: infinite
     liveliness: automatic

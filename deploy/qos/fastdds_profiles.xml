@@ -128,11 +128,15 @@
       </qos>
     </data_writer>
 
-    <!-- lockstep: reliable, keep all, volatile, no deadline or lifespan: every per-period topic
+    <!-- lockstep: reliable, keep all, transient local, no deadline or lifespan: every per-period topic
          in lockstep mode (wheel_cmd, encoders, clock, pose, reference, control_state,
          ground_truth). Nothing is ever dropped: a lost command would stall the handshake, a
          lost sample would leave the recording incomplete; a slow reader slows the run instead
-         (the writer blocks on a full history). The radio's losses are modelled in the emulator. -->
+         (the writer blocks on a full history). Transient local: a reader whose discovery
+         completes a moment after the first samples (the robot starts once it sees its clock
+         readers, not once every other writer has seen its readers) still gets them all; acked
+         samples are freed when the history (2000 per instance) is full, so memory stays bounded.
+         The radio's losses are modelled in the emulator. -->
     <data_writer profile_name="lockstep">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
@@ -148,7 +152,7 @@
           <kind>RELIABLE</kind>
           <max_blocking_time><sec>10</sec><nanosec>0</nanosec></max_blocking_time>
         </reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <deadline>
           <period><sec>DURATION_INFINITY</sec><nanosec>DURATION_INFINITY</nanosec></period>
         </deadline>
@@ -272,14 +276,14 @@
       </qos>
     </data_reader>
 
-    <!-- lockstep (reader side): reliable, keep all, volatile, no deadline or lifespan. -->
+    <!-- lockstep (reader side): reliable, keep all, transient local, no deadline or lifespan. -->
     <data_reader profile_name="lockstep">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <deadline>
           <period><sec>DURATION_INFINITY</sec><nanosec>DURATION_INFINITY</nanosec></period>
         </deadline>

@@ -89,7 +89,7 @@ sleep 0.5
 kill -INT "$REC_PID"
 wait "$REC_PID" || { cat "$WORK/rec_b.log" >&2; fail "the second recorder failed"; }
 REC_PID=""
-"$PY" - "$WORK/a.db" "$WORK/b.db" <<'PY' || fail "the replayed stream differs from the recording"
+"$PY" - "$WORK/a.db" "$WORK/b.db" <<'PY' || { cat "$WORK/replay.log" "$WORK/rec_b.log" >&2; fail "the replayed stream differs from the recording"; }
 import sqlite3, sys
 a, b = (sqlite3.connect(f) for f in sys.argv[1:3])
 tables = [r[0] for r in a.execute("select table_name from topics")]

@@ -44,6 +44,8 @@ class Track {
   virtual ~Track() = default;
   virtual bus::WriteResult publish(std::size_t i) = 0;
   [[nodiscard]] virtual std::int32_t matched() const = 0;
+  /// Until every reliable reader has every sample (a writer that goes away drops the rest).
+  virtual bool wait_for_acks(std::chrono::nanoseconds timeout) = 0;
   [[nodiscard]] virtual std::size_t size() const = 0;
   [[nodiscard]] virtual std::int64_t recv_ns(std::size_t i) const = 0;
   std::string name;
@@ -58,6 +60,9 @@ class TypedTrack final : public Track {
   }
   bus::WriteResult publish(std::size_t i) override { return writer_.write(samples_[i].msg); }
   [[nodiscard]] std::int32_t matched() const override { return writer_.status().matched; }
+  bool wait_for_acks(std::chrono::nanoseconds timeout) override {
+    return writer_.wait_for_acks(timeout);
+  }
   [[nodiscard]] std::size_t size() const override { return samples_.size(); }
   [[nodiscard]] std::int64_t recv_ns(std::size_t i) const override { return samples_[i].recv_ns; }
 
@@ -144,6 +149,15 @@ int replay(wmr::component::Context& ctx, const Options& o) {
     if (tracks[e.track]->publish(e.index) != bus::WriteResult::kOk) ++failed;
   }
   const double wall = std::chrono::duration<double>(SteadyClock::now() - t0).count();
+  std::string unacked;
+  for (const auto& t : tracks) {
+    if (!t->wait_for_acks(std::chrono::seconds(5)))
+      unacked += (unacked.empty() ? "" : ", ") + t->name;
+  }
+  if (!unacked.empty()) {
+    ctx.log->error("not acknowledged by every reader within 5 s: {}", unacked);
+    ++failed;
+  }
   ctx.log->info("{} samples sent in {:.3f} s, {} writes failed", events.size(), wall, failed);
   return failed == 0 ? 0 : 1;
 }

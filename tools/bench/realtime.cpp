@@ -15,16 +15,10 @@
 // (wmr-robot --max-served-periods; it is the deployment's exit_with): the periods before, while
 // discovery completes, are not measured. Exit code: 0 done, 1 fewer cycles than asked or no latency
 // sample, 2 bad input, 3 a component died.
-#include <arpa/inet.h>
-#include <fcntl.h>
-#include <netinet/in.h>
-#include <sys/file.h>
-#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -58,48 +52,11 @@ struct Options {
   std::string log_file;
 };
 
-std::string number(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
-bool udp_port_free(int port) {
-  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-  if (fd < 0) return false;
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  a.sin_addr.s_addr = htonl(INADDR_ANY);
-  const bool ok = ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
-  ::close(fd);
-  return ok;
-}
-
-/// A domain in 140..149 whose first participant ports are unused, locked for this process (the
-/// lock file stays open until exit). wmr-run picks in 150..199 the same way.
-unsigned pick_free_domain() {
-  for (unsigned d = 140; d <= 149; ++d) {
-    const std::string lock = "/tmp/wmr-run-domain-" + std::to_string(d) + ".lock";
-    const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-    if (fd < 0) continue;
-    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
-      ::close(fd);
-      continue;
-    }
-    const int base = 7400 + 250 * static_cast<int>(d);
-    bool free = true;
-    for (int off : {0, 1, 10, 11, 12, 13}) free = free && udp_port_free(base + off);
-    if (free) return d;
-    ::close(fd);
-  }
-  throw std::runtime_error("no free DDS domain in 140..149; give --domain N");
-}
-
 wmr::launch::Deployment make_deployment(const Options& o, const wmr::task::Plan& plan,
                                         const fs::path& dir) {
-  const std::string pose = number(plan.initial_pose.x) + "," + number(plan.initial_pose.y) + "," +
-                           number(plan.initial_pose.theta);
+  const std::string pose = wmr::launch::shortest(plan.initial_pose.x) + "," +
+                           wmr::launch::shortest(plan.initial_pose.y) + "," +
+                           wmr::launch::shortest(plan.initial_pose.theta);
   std::vector<std::string> common{"--mode", "realtime", "--profile", o.profile};
   for (const auto& s : o.sets) {
     common.push_back("--set");
@@ -161,7 +118,7 @@ int run(const Options& o) {
     if (const char* env = std::getenv("WMR_DOMAIN"); env != nullptr && *env != '\0') {
       lo.domain = static_cast<unsigned>(std::stoul(env));
     } else {
-      lo.domain = pick_free_domain();
+      lo.domain = wmr::launch::pick_free_domain(140, 149);
     }
   }
   std::string tmpl = (fs::temp_directory_path() / "wmr-bench-realtime-XXXXXX").string();

@@ -1,15 +1,19 @@
 #include "launch/launcher.hpp"
 
+#include <arpa/inet.h>
 #include <fcntl.h>
+#include <netinet/in.h>
 #include <poll.h>
 #include <sys/file.h>
 #include <sys/prctl.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <charconv>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -24,6 +28,47 @@ extern char** environ;  // NOLINT: POSIX
 namespace wmr::launch {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+bool udp_port_free(int port) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) return false;
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  a.sin_addr.s_addr = htonl(INADDR_ANY);
+  const bool ok = ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+  ::close(fd);
+  return ok;
+}
+
+}  // namespace
+
+unsigned pick_free_domain(unsigned first, unsigned last) {
+  for (unsigned d = first; d <= last; ++d) {
+    const std::string lock = "/tmp/wmr-run-domain-" + std::to_string(d) + ".lock";
+    const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    if (fd < 0) continue;
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd);
+      continue;
+    }
+    const int base = 7400 + 250 * static_cast<int>(d);
+    bool free = true;
+    for (int off : {0, 1, 10, 11, 12, 13}) free = free && udp_port_free(base + off);
+    if (free) return d;  // fd stays open: the lock is held until exit
+    ::close(fd);
+  }
+  throw std::runtime_error("no free DDS domain in " + std::to_string(first) + ".." +
+                           std::to_string(last) + "; give --domain N");
+}
+
+std::string shortest(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
 using Clock = std::chrono::steady_clock;
 
 namespace {

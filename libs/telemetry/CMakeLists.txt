@@ -13,7 +13,7 @@ if(WMR_BUILD_TESTS)
   target_link_libraries(wmr_telemetry_tests PRIVATE wmr_telemetry SQLite::SQLite3 GTest::gtest
                                                     GTest::gtest_main wmr_warnings)
   gtest_discover_tests(wmr_telemetry_tests DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS "unit;telemetry" TIMEOUT 120)
+                       PROPERTIES LABELS "unit" TIMEOUT 120)
 endif()
 
 if(WMR_BUILD_BENCHMARKS)

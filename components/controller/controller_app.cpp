@@ -155,13 +155,13 @@ class RobotServer {
     s.state = state;
     s.progress = state == bus::TaskState::kRunning ? 0.0 : 1.0;
     s.message.assign_truncated(message);
-    status_.write(s);
+    ctx_.write(status_, s);
   }
 
   std::int64_t stamp(std::uint32_t k) const { return component::period_stamp_ns(k, ts_); }
 
   void send_zero(std::uint32_t k) {
-    wheel_cmd_.write(component::to_wheel_command(robot_, k, stamp(k), {}));
+    ctx_.write(wheel_cmd_, component::to_wheel_command(robot_, k, stamp(k), {}));
   }
 
   int lockstep() {
@@ -256,10 +256,12 @@ class RobotServer {
     }
     if (out.stepped) {
       ++stepped_;
-      wheel_cmd_.write(component::to_wheel_command(robot_, k, stamp(k), out.output.command.wheels));
+      ctx_.write(wheel_cmd_,
+                 component::to_wheel_command(robot_, k, stamp(k), out.output.command.wheels));
     }
-    control_state_.write(component::to_control_state(robot_, k, stamp(k), current_.task_id,
-                                                     current_.law.view(), out.output, overruns_));
+    ctx_.write(control_state_,
+               component::to_control_state(robot_, k, stamp(k), current_.task_id,
+                                           current_.law.view(), out.output, overruns_));
     return Wait::kOk;
   }
 
@@ -326,11 +328,11 @@ class RobotServer {
       if (current_.kind == bus::TaskKind::kTrack) in.reference = reference;
       const task::PeriodOutput out = executor_.period(in);
       ++stepped_;
-      wheel_cmd_.write(component::to_wheel_command(robot_, *pose_k_, stamp(*pose_k_),
-                                                   out.output.command.wheels));
-      control_state_.write(component::to_control_state(robot_, *pose_k_, stamp(*pose_k_),
-                                                       current_.task_id, current_.law.view(),
-                                                       out.output, overruns_));
+      ctx_.write(wheel_cmd_, component::to_wheel_command(robot_, *pose_k_, stamp(*pose_k_),
+                                                         out.output.command.wheels));
+      ctx_.write(control_state_,
+                 component::to_control_state(robot_, *pose_k_, stamp(*pose_k_), current_.task_id,
+                                             current_.law.view(), out.output, overruns_));
       if (out.ended) {
         running_ = false;
         if (!out.ok) failed_ = true;

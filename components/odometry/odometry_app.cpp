@@ -77,8 +77,8 @@ int run(component::Context& ctx, const OdometryOptions& options) {
         continue;
       }
       ++samples;
-      pose.write(component::to_pose_message(ctx.options.robot, m.seq, m.stamp_ns, odometry.pose(),
-                                            odometry.velocity()));
+      ctx.write(pose, component::to_pose_message(ctx.options.robot, m.seq, m.stamp_ns,
+                                                 odometry.pose(), odometry.velocity()));
     }
   }
   const Pose2& p = odometry.pose();

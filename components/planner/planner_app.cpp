@@ -55,7 +55,7 @@ int run(component::Context& ctx) {
         component::to_message(s->trajectory->sample(t), ctx.options.robot, *clock_k,
                               component::period_stamp_ns(*clock_k, ts), s->task.task_id);
     m.step = s->task.step;
-    reference.write(m);
+    ctx.write(reference, m);
     published = key;
     ++count;
     return true;

@@ -123,12 +123,12 @@ class RobotApp {
       e.stamp_ns = stamp;
       sensed_at_ = steady_clock::now();
       sensed_wall_ = std::chrono::system_clock::now();
-      encoders_.write(e);
+      ctx_.write(encoders_, e);
     }
-    truth_.write(component::to_ground_truth(ctx_.options.robot, r.period, stamp,
-                                            core_.emulator().true_pose(),
-                                            core_.emulator().true_twist()));
-    clock_.write(c);
+    ctx_.write(truth_, component::to_ground_truth(ctx_.options.robot, r.period, stamp,
+                                                  core_.emulator().true_pose(),
+                                                  core_.emulator().true_twist()));
+    ctx_.write(clock_, c);
   }
 
   int lockstep() {

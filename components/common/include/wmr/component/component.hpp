@@ -17,6 +17,7 @@
 #include <string_view>
 #include <vector>
 
+#include "wmr/bus/endpoints.hpp"
 #include "wmr/bus/participant.hpp"
 #include "wmr/kinematics/types.hpp"
 #include "wmr/sim/runner.hpp"
@@ -76,6 +77,15 @@ struct Context {
   [[nodiscard]] std::string_view qos(std::string_view suffix) const;
   /// qos(wheel_cmd) = qos(encoders): `lockstep` in lockstep, `radio` in real time.
   [[nodiscard]] std::string_view link_qos() const;
+  /// Writes `m` on `w`. A write the bus refused or that timed out (a reliable keep-all history
+  /// that stayed full: a reader stopped taking) is logged with the topic, not lost silently.
+  template <class T>
+  bool write(bus::Writer<T>& w, const T& m) const {
+    const bus::WriteResult r = w.write(m);
+    if (r != bus::WriteResult::kOk) report_write_failure(w.topic(), r);
+    return r == bus::WriteResult::kOk;
+  }
+  void report_write_failure(std::string_view topic, bus::WriteResult r) const;
 };
 
 /// The participant of `options` (bus::make_participant with its loopback default).

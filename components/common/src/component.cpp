@@ -114,9 +114,10 @@ std::string_view Context::link_qos() const {
 }
 
 void Context::report_write_failure(std::string_view topic, bus::WriteResult r) const {
-  log->error("write on {} failed: {} (the sample is not sent; in lockstep a reader has stopped "
-             "taking samples)",
-             topic, bus::to_string(r));
+  log->error(
+      "write on {} failed: {} (the sample is not sent; in lockstep a reader has stopped "
+      "taking samples)",
+      topic, bus::to_string(r));
 }
 
 std::shared_ptr<bus::Participant> make_participant(const CommonOptions& o, std::string_view name) {

@@ -223,6 +223,4 @@ class DataHandlerSlot {
   std::function<void()> handler_;
 };
 
-using bus::dispatch;  // messages.hpp
-
 }  // namespace wmr::bus::internal

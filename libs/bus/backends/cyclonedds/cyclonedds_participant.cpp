@@ -460,8 +460,6 @@ class CycloneReader final : public detail::ReaderBackend {
   bool data_listener_ = false;
 };
 
-using internal::dispatch;
-
 std::unique_ptr<detail::WriterBackend> CycloneParticipant::create_writer(
     const detail::EndpointSpec& spec) {
   auto self = std::static_pointer_cast<CycloneParticipant>(shared_from_this());

@@ -418,8 +418,6 @@ class FastReader final : public detail::ReaderBackend, private dds::DataReaderLi
   bool data_listener_ = false;
 };
 
-using internal::dispatch;
-
 std::unique_ptr<detail::WriterBackend> FastParticipant::create_writer(
     const detail::EndpointSpec& spec) {
   auto self = std::static_pointer_cast<FastParticipant>(shared_from_this());

@@ -1,4 +1,5 @@
 add_subdirectory(core)
+add_subdirectory(serial)
 add_subdirectory(config)
 add_subdirectory(bus)
 add_subdirectory(telemetry)

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "wmr/robot/emulator_driver.hpp"
 #include "wmr/util/format.hpp"
 
 namespace wmr::robot {
@@ -47,38 +48,91 @@ void RobotCoreConfig::validate() const {
           "a whole multiple of the inner period T_c");
   if (uplink) uplink->validate();
   if (downlink) downlink->validate();
+  require(std::isfinite(board_watchdog_s) && board_watchdog_s >= 0.0, "board_watchdog_s",
+          board_watchdog_s, "a time >= 0 s (0: no board watchdog)");
   guard.validate();
 }
 
+namespace {
+EmulatorDriverConfig emulator_driver_config(const RobotCoreConfig& c) {
+  EmulatorDriverConfig d;
+  d.board.emulator = c.emulator;
+  d.board.watchdog_s = c.board_watchdog_s;
+  d.uplink = c.uplink;
+  d.downlink = c.downlink;
+  d.encoder_frame_bytes = c.encoder_frame_bytes;
+  d.command_frame_bytes = c.command_frame_bytes;
+  return d;
+}
+}  // namespace
+
 RobotCore::RobotCore(const RobotCoreConfig& config, const Pose2& initial_pose,
                      std::uint32_t first_period)
+    : RobotCore(config,
+                std::make_unique<EmulatorDriver>(
+                    emulator_driver_config((config.validate(), config)), initial_pose),
+                first_period) {}
+
+RobotCore::RobotCore(const RobotCoreConfig& config, std::unique_ptr<WheelDriver> driver,
+                     std::uint32_t first_period)
     : config_((config.validate(), config)),
-      emulator_(config.emulator, initial_pose),
+      driver_(std::move(driver)),
       first_period_(first_period),
-      period_(first_period) {
-  baseline_ = emulator_.sample();
-  if (config_.uplink) uplink_.emplace(*config_.uplink);
-  if (config_.downlink) downlink_.emplace(*config_.downlink);
-  inner_ = std::lround(config_.period_s / config_.emulator.inner_period_s);
-  last_command_s_ = time_s();  // the watchdog counts from the first period
+      period_(first_period),
+      last_accepted_period_(first_period) {  // the watchdog counts from the first period
+  if (!driver_) throw std::invalid_argument("robot: no wheel driver");
+  if (const auto* e = dynamic_cast<const EmulatorDriver*>(driver_.get())) baseline_ = e->baseline();
+}
+
+const Emulator& RobotCore::emulator() const {
+  const Emulator* e = driver_->emulator();
+  if (e == nullptr) {
+    throw std::logic_error("robot: the " + std::string(driver_->name()) +
+                           " driver has no emulator (real hardware has no ground truth)");
+  }
+  return *e;
 }
 
 RobotCore::Report RobotCore::begin_period() {
   Report r;
   r.period = period_;
-  r.sample = emulator_.sample();
+  commanded_ = false;
   const double t = time_s();
-  r.delivered_at_s =
-      uplink_ ? uplink_->transmit(t, config_.encoder_frame_bytes) : std::optional<double>(t);
+  hand_over_s_ = t;
+  if (auto d = driver_->read(period_, t)) {
+    r.sample = d->sample;
+    r.delivered_at_s = d->delivered_at_s;
+    hand_over_s_ = d->delivered_at_s;
+  }
   return r;
 }
 
-bool RobotCore::receive_command(std::uint32_t seq, const WheelSpeeds& wheels, double sent_at_s) {
-  const std::optional<double> arrives =
-      downlink_ ? downlink_->transmit(sent_at_s, config_.command_frame_bytes)
-                : std::optional<double>(sent_at_s);
-  if (arrives) in_flight_.push_back({*arrives, seq, wheels});
-  return arrives.has_value();
+CommandVerdict RobotCore::receive_command(std::uint32_t seq, const WheelSpeeds& wheels,
+                                          double sent_at_s) {
+  const CommandVerdict v = judge(seq, wheels);
+  switch (v) {
+    case CommandVerdict::kAccepted:
+      last_seq_ = seq;
+      last_accepted_period_ = period_;
+      held_ = wheels;
+      commanded_ = true;
+      ++counters_.accepted;
+      driver_->write(wheels, sent_at_s);
+      break;
+    case CommandVerdict::kNonFinite:
+      ++counters_.non_finite;
+      break;
+    case CommandVerdict::kOutOfRange:
+      ++counters_.out_of_range;
+      break;
+    case CommandVerdict::kOutOfSequence:
+      ++counters_.out_of_sequence;
+      break;
+    case CommandVerdict::kStale:
+      ++counters_.stale;
+      break;
+  }
+  return v;
 }
 
 CommandVerdict RobotCore::judge(std::uint32_t seq, const WheelSpeeds& w) const {
@@ -91,49 +145,22 @@ CommandVerdict RobotCore::judge(std::uint32_t seq, const WheelSpeeds& w) const {
 }
 
 void RobotCore::end_period() {
-  const double t = time_s();
-  const double tc = config_.emulator.inner_period_s;
-  const double watchdog_s = config_.guard.watchdog_periods * config_.period_s;
-  bool stopped = false;
-  for (long j = 0; j < inner_; ++j) {
-    const double ti = t + static_cast<double>(j) * tc;
-    while (!in_flight_.empty() && in_flight_.front().arrival_s <= ti + 1e-9) {
-      const InFlight c = in_flight_.front();
-      in_flight_.pop_front();
-      switch (judge(c.seq, c.wheels)) {
-        case CommandVerdict::kAccepted:
-          emulator_.command(c.wheels);
-          last_command_s_ = ti;
-          last_seq_ = c.seq;
-          ++counters_.accepted;
-          break;
-        case CommandVerdict::kNonFinite:
-          ++counters_.non_finite;
-          break;
-        case CommandVerdict::kOutOfRange:
-          ++counters_.out_of_range;
-          break;
-        case CommandVerdict::kOutOfSequence:
-          ++counters_.out_of_sequence;
-          break;
-        case CommandVerdict::kStale:
-          ++counters_.stale;
-          break;
-      }
+  watchdog_stopped_ = false;
+  if (!commanded_) {
+    if (period_ - last_accepted_period_ >=
+        static_cast<std::uint32_t>(config_.guard.watchdog_periods)) {
+      held_ = {};
+      watchdog_stopped_ = true;
+      ++counters_.watchdog_stops;
     }
-    if (ti - last_command_s_ >= watchdog_s - 1e-9) {
-      emulator_.command({});
-      stopped = true;
-    }
-    emulator_.step_inner();
+    driver_->write(held_, hand_over_s_);
   }
-  if (stopped) ++counters_.watchdog_stops;
   ++period_;
+  driver_->finish_period(time_s());
 }
 
 std::uint64_t RobotCore::frames_lost() const {
-  return (uplink_ ? uplink_->stats().frames_lost : 0) +
-         (downlink_ ? downlink_->stats().frames_lost : 0);
+  return driver_->status().counters.frames_lost;
 }
 
 }  // namespace wmr::robot

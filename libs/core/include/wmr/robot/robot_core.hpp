@@ -1,19 +1,25 @@
 #pragma once
 /// @file The robot side of the loop, as the robot process and the in-process runner both run it:
-/// the emulator, the radio link both ways, and the command guard — the robot never trusts the
-/// network: a command that is non-finite, out of range, out of sequence or too old is refused,
-/// and the wheels stop when no valid command arrived for a few periods.
+/// the command guard and the watchdog in front of a wheel driver (robot::WheelDriver: the
+/// emulator behind its radio model, or the serial driver to real boards). The robot never trusts
+/// the network: a command that is non-finite, out of range, out of sequence or too old is
+/// refused, and the wheels are stopped when no valid command came for `watchdog_periods`.
 ///
-/// One period k (t_k = k·T_s): begin_period() reads the encoders and sends the report over the
-/// uplink; receive_command() sends the server's answer over the downlink; end_period() runs the
-/// inner steps of T_c, applying each command at the first inner step at or after its arrival.
+/// One period k (t_k = k·T_s): begin_period() reads the driver's newest report;
+/// receive_command() judges a command of the server and hands an accepted one to the driver at
+/// once; end_period() sends the wheels one command if none was accepted in the period — the held
+/// last command, or a stop once the watchdog has run out — so that the boards get one frame
+/// every period (their own watchdog stops them when frames stop coming), then lets the driver
+/// finish the period (the emulator runs its inner steps of T_c, applying each command at the
+/// first inner step at or after its arrival).
 
 #include <cstdint>
-#include <deque>
+#include <memory>
 #include <optional>
 
 #include "wmr/link/radio_link.hpp"
 #include "wmr/robot/emulator.hpp"
+#include "wmr/robot/wheel_driver.hpp"
 
 namespace wmr::robot {
 
@@ -43,13 +49,18 @@ struct GuardCounters {
   std::uint64_t watchdog_stops = 0;  ///< periods in which the watchdog stopped the wheels
 };
 
+
+
 struct RobotCoreConfig {
+  /// The robot (emulator driver) or the boards' units (serial driver: command levels, ticks).
   EmulatorConfig emulator;
   double period_s = 0.05;
   std::optional<link::RadioLinkConfig> uplink;    ///< none: reports arrive at once
   std::optional<link::RadioLinkConfig> downlink;  ///< none: commands arrive at once
   std::size_t encoder_frame_bytes = 10;
   std::size_t command_frame_bytes = 8;
+  /// The emulated boards' own watchdog (robot::WheelBoardConfig::watchdog_s), s.
+  double board_watchdog_s = 0.25;
   CommandGuardConfig guard;
   /// @throws std::invalid_argument naming the bad value.
   void validate() const;
@@ -61,10 +72,15 @@ class RobotCore {
   /// `first_period`: the number of the first period (0 for a new run; a robot process that
   /// replaces another mid-deployment continues the period numbering of the system). The watchdog
   /// counts from its start, and commands are judged against these numbers.
+  /// The emulator driver (robot::EmulatorDriver) built from `config`, starting at `initial_pose`.
   RobotCore(const RobotCoreConfig& config, const Pose2& initial_pose,
             std::uint32_t first_period = 0);
+  /// Any driver (`config.emulator` gives the boards' units; its radio fields are unused).
+  RobotCore(const RobotCoreConfig& config, std::unique_ptr<WheelDriver> driver,
+            std::uint32_t first_period = 0);
 
-  /// The report of the period that begins now, and when it reaches the server (none: lost).
+  /// The report of the period that begins now, and when it reaches the server (none: lost or,
+  /// with a real driver, not arrived).
   struct Report {
     std::uint32_t period = 0;
     EncoderSample sample;
@@ -72,11 +88,11 @@ class RobotCore {
   };
   Report begin_period();
 
-  /// The server's command answering report `seq`, handed to the radio at `sent_at_s`.
-  /// Returns false when the radio lost it.
-  bool receive_command(std::uint32_t seq, const WheelSpeeds& wheels, double sent_at_s);
+  /// The server's command answering report `seq`, received at `sent_at_s`: judged by the guard
+  /// now, and if accepted handed to the driver at once.
+  CommandVerdict receive_command(std::uint32_t seq, const WheelSpeeds& wheels, double sent_at_s);
 
-  /// The rest of the current period. Afterwards period() is the next one.
+  /// The rest of the current period (see the file comment). Afterwards period() is the next one.
   void end_period();
 
   /// The guard's verdict on a command answering `seq` if it were applied now (pure).
@@ -85,30 +101,31 @@ class RobotCore {
   [[nodiscard]] std::uint32_t period() const { return period_; }
   [[nodiscard]] std::uint32_t first_period() const { return first_period_; }
   [[nodiscard]] double time_s() const { return static_cast<double>(period_) * config_.period_s; }
+  /// The emulator driver's first reading (what odometry starts from); zero for other drivers.
   [[nodiscard]] const EncoderSample& baseline() const { return baseline_; }
-  [[nodiscard]] const Emulator& emulator() const { return emulator_; }
+  /// The emulated robot. @throws std::logic_error when the driver is real hardware.
+  [[nodiscard]] const Emulator& emulator() const;
+  [[nodiscard]] const WheelDriver& driver() const { return *driver_; }
+  [[nodiscard]] WheelDriver& driver() { return *driver_; }
   [[nodiscard]] const GuardCounters& counters() const { return counters_; }
   [[nodiscard]] std::uint64_t frames_lost() const;
+  /// True when the watchdog stopped the wheels in the last period.
+  [[nodiscard]] bool watchdog_stopped() const { return watchdog_stopped_; }
   [[nodiscard]] const RobotCoreConfig& config() const { return config_; }
 
  private:
-  struct InFlight {
-    double arrival_s = 0.0;
-    std::uint32_t seq = 0;
-    WheelSpeeds wheels;
-  };
   RobotCoreConfig config_;
-  Emulator emulator_;
+  std::unique_ptr<WheelDriver> driver_;
   EncoderSample baseline_;
-  std::optional<link::RadioLink> uplink_;
-  std::optional<link::RadioLink> downlink_;
-  std::deque<InFlight> in_flight_;
   GuardCounters counters_;
   std::uint32_t first_period_ = 0;
   std::uint32_t period_ = 0;
-  long inner_ = 10;
-  double last_command_s_ = 0.0;
   std::optional<std::uint32_t> last_seq_;
+  std::uint32_t last_accepted_period_ = 0;  ///< the watchdog counts from here
+  WheelSpeeds held_;                        ///< the last accepted command
+  bool commanded_ = false;                  ///< a command was handed over this period
+  bool watchdog_stopped_ = false;
+  double hand_over_s_ = 0.0;  ///< when this period's report reached the server
 };
 
 }  // namespace wmr::robot

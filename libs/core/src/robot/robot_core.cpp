@@ -68,12 +68,11 @@ EmulatorDriverConfig emulator_driver_config(const RobotCoreConfig& c) {
 
 RobotCore::RobotCore(const RobotCoreConfig& config, const Pose2& initial_pose,
                      std::uint32_t first_period)
-    : RobotCore(config,
-                std::make_unique<EmulatorDriver>(
+    : RobotCore(std::make_unique<EmulatorDriver>(
                     emulator_driver_config((config.validate(), config)), initial_pose),
-                first_period) {}
+                config, first_period) {}
 
-RobotCore::RobotCore(const RobotCoreConfig& config, std::unique_ptr<WheelDriver> driver,
+RobotCore::RobotCore(std::unique_ptr<WheelDriver> driver, const RobotCoreConfig& config,
                      std::uint32_t first_period)
     : config_((config.validate(), config)),
       driver_(std::move(driver)),
@@ -93,11 +92,11 @@ const Emulator& RobotCore::emulator() const {
   return *e;
 }
 
-RobotCore::Report RobotCore::begin_period() {
+RobotCore::Report RobotCore::begin_period(std::optional<double> now_s) {
   Report r;
   r.period = period_;
   commanded_ = false;
-  const double t = time_s();
+  const double t = now_s.value_or(time_s());
   hand_over_s_ = t;
   if (auto d = driver_->read(period_, t)) {
     r.sample = d->sample;
@@ -144,7 +143,7 @@ CommandVerdict RobotCore::judge(std::uint32_t seq, const WheelSpeeds& w) const {
   return CommandVerdict::kAccepted;
 }
 
-void RobotCore::end_period() {
+void RobotCore::end_period(std::optional<double> now_s) {
   watchdog_stopped_ = false;
   if (!commanded_) {
     if (period_ - last_accepted_period_ >=
@@ -153,10 +152,10 @@ void RobotCore::end_period() {
       watchdog_stopped_ = true;
       ++counters_.watchdog_stops;
     }
-    driver_->write(held_, hand_over_s_);
+    driver_->write(held_, now_s.value_or(hand_over_s_));
   }
   ++period_;
-  driver_->finish_period(time_s());
+  driver_->finish_period(now_s.value_or(time_s()));
 }
 
 std::uint64_t RobotCore::frames_lost() const {

@@ -164,9 +164,10 @@ TEST(RunnerSupermario, OdometryErrorStaysSmallWithoutNonidealities) {
   const auto r = run_supermario("eight_matched", "dfl");
   EXPECT_LT(r.metrics.odometry_error_m, 0.005);
   EXPECT_EQ(r.metrics.frames_lost, 0u);
-  // Every command is applied; the last one would arrive after the end of the run (the radio takes
-  // 47.5 ms from measurement to the robot, past the period's last 5 ms inner step).
-  EXPECT_EQ(r.guard.accepted, r.trace.size() - 1);
+  // Every command is accepted: the guard judges each as it reaches the robot side, before the
+  // driver (the last one would reach the boards after the end of the run: the radio takes 47.5 ms
+  // from measurement to the boards, past the period's last 5 ms inner step).
+  EXPECT_EQ(r.guard.accepted, r.trace.size());
   EXPECT_EQ(r.guard.stale + r.guard.out_of_sequence + r.guard.non_finite, 0u);
 }
 

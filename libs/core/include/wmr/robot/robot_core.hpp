@@ -76,7 +76,7 @@ class RobotCore {
   RobotCore(const RobotCoreConfig& config, const Pose2& initial_pose,
             std::uint32_t first_period = 0);
   /// Any driver (`config.emulator` gives the boards' units; its radio fields are unused).
-  RobotCore(const RobotCoreConfig& config, std::unique_ptr<WheelDriver> driver,
+  RobotCore(std::unique_ptr<WheelDriver> driver, const RobotCoreConfig& config,
             std::uint32_t first_period = 0);
 
   /// The report of the period that begins now, and when it reaches the server (none: lost or,
@@ -86,14 +86,17 @@ class RobotCore {
     EncoderSample sample;
     std::optional<double> delivered_at_s;
   };
-  Report begin_period();
+  /// `now_s`: the driver's time base (default: the period's time k·T_s, as the emulator runs;
+  /// a hardware driver is given the caller's monotonic clock).
+  Report begin_period(std::optional<double> now_s = std::nullopt);
 
   /// The server's command answering report `seq`, received at `sent_at_s`: judged by the guard
   /// now, and if accepted handed to the driver at once.
   CommandVerdict receive_command(std::uint32_t seq, const WheelSpeeds& wheels, double sent_at_s);
 
   /// The rest of the current period (see the file comment). Afterwards period() is the next one.
-  void end_period();
+  /// `now_s`: as in begin_period() (default: the next period's time).
+  void end_period(std::optional<double> now_s = std::nullopt);
 
   /// The guard's verdict on a command answering `seq` if it were applied now (pure).
   [[nodiscard]] CommandVerdict judge(std::uint32_t seq, const WheelSpeeds& wheels) const;

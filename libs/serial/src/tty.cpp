@@ -17,12 +17,12 @@ namespace {
 
 const std::vector<std::pair<int, speed_t>>& table() {
   static const std::vector<std::pair<int, speed_t>> t{
-      {50, B50},         {75, B75},         {110, B110},       {134, B134},
-      {150, B150},       {200, B200},       {300, B300},       {600, B600},
-      {1200, B1200},     {1800, B1800},     {2400, B2400},     {4800, B4800},
-      {9600, B9600},     {19200, B19200},   {38400, B38400},   {57600, B57600},
-      {115200, B115200}, {230400, B230400}, {460800, B460800}, {500000, B500000},
-      {576000, B576000}, {921600, B921600}, {1000000, B1000000}, {1152000, B1152000},
+      {50, B50},           {75, B75},           {110, B110},         {134, B134},
+      {150, B150},         {200, B200},         {300, B300},         {600, B600},
+      {1200, B1200},       {1800, B1800},       {2400, B2400},       {4800, B4800},
+      {9600, B9600},       {19200, B19200},     {38400, B38400},     {57600, B57600},
+      {115200, B115200},   {230400, B230400},   {460800, B460800},   {500000, B500000},
+      {576000, B576000},   {921600, B921600},   {1000000, B1000000}, {1152000, B1152000},
       {1500000, B1500000}, {2000000, B2000000}, {2500000, B2500000}, {3000000, B3000000},
       {3500000, B3500000}, {4000000, B4000000}};
   return t;
@@ -49,8 +49,8 @@ unsigned baud_constant(int baud) {
   }
   std::string list;
   for (const int b : standard_bauds()) list += (list.empty() ? "" : ", ") + std::to_string(b);
-  throw std::invalid_argument("baud " + std::to_string(baud) +
-                              ": expected a standard rate (" + list + ")");
+  throw std::invalid_argument("baud " + std::to_string(baud) + ": expected a standard rate (" +
+                              list + ")");
 }
 
 void configure_raw(int fd, int baud, const std::string& what) {

@@ -38,9 +38,9 @@ std::optional<DriverReport> EmulatorDriver::read(std::uint32_t period, double t_
 void EmulatorDriver::send(const WheelSpeeds& wheels, double t_s) {
   ++counters_.frames_tx;
   counters_.bytes_tx += config_.command_frame_bytes;
-  const std::optional<double> arrives =
-      downlink_ ? downlink_->transmit(t_s, config_.command_frame_bytes)
-                : std::optional<double>(t_s);
+  const std::optional<double> arrives = downlink_
+                                            ? downlink_->transmit(t_s, config_.command_frame_bytes)
+                                            : std::optional<double>(t_s);
   if (arrives) in_flight_.push_back({*arrives, wheels});
 }
 

@@ -49,8 +49,6 @@ struct GuardCounters {
   std::uint64_t watchdog_stops = 0;  ///< periods in which the watchdog stopped the wheels
 };
 
-
-
 struct RobotCoreConfig {
   /// The robot (emulator driver) or the boards' units (serial driver: command levels, ticks).
   EmulatorConfig emulator;

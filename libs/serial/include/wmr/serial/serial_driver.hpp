@@ -29,8 +29,8 @@ struct SerialDriverConfig {
   std::string device;  ///< e.g. /dev/ttyUSB0, a pty slave, or a symlink to one
   int baud = 4800;     ///< a standard rate (serial::standard_bauds())
   bool reconnect = false;
-  double backoff_initial_s = 0.1;  ///< first wait before reopening a lost device
-  double backoff_max_s = 2.0;      ///< the wait doubles up to this
+  double backoff_initial_s = 0.1;   ///< first wait before reopening a lost device
+  double backoff_max_s = 2.0;       ///< the wait doubles up to this
   double silence_timeout_s = 0.25;  ///< link down when no good frame arrived for this long
   /// The boards' units: command_level() for the 8-bit commands, ticks_per_rev for the increments,
   /// inner_period_s (T_c) for the cycle byte.

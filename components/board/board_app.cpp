@@ -170,12 +170,12 @@ class Endpoint {
       fd_ = p.master_fd;
       path_ = p.slave_path;
       peer_ = false;
-      std::printf("wmr-board: pty %s\n", path_.c_str());
-      std::fflush(stdout);
-      if (!o_.link.empty()) {
+      if (!o_.link.empty()) {  // before the announcement: whoever reads it may use the link
         serial::replace_symlink(path_, o_.link);
         link_made_ = true;
       }
+      std::printf("wmr-board: pty %s\n", path_.c_str());
+      std::fflush(stdout);
     } else {
       fd_ = serial::open_tty(o_.device, o_.baud);
       path_ = o_.device;
@@ -995,9 +995,10 @@ class Lockstep {
         f.ticks_left = report->sample.ticks_left;
         f.cycle = static_cast<std::uint8_t>((k * static_cast<std::uint64_t>(per_)) & 0xFFU);
         out_ = link::encode(f);
+        ++c_.reports_latched;
         if (!send_report()) break;
         sent_s = now_s();
-        ++reports_sent_;
+        ++c_.reports_sent;
       }
       const std::optional<Received> cmd = wait_command();
       if (!cmd) break;
@@ -1025,7 +1026,6 @@ class Lockstep {
         j["cmd_seq"] = cmd->frame.seq;
         j["cmd_read_s"] = cmd->read_s;
         json counters = to_json(c_, decoder_.stats());
-        counters["reports_sent"] = reports_sent_;
         counters["watchdog_trips"] = b.counters().watchdog_trips;
         counters["superseded"] = driver.status().counters.superseded;
         j["counters"] = counters;
@@ -1168,7 +1168,6 @@ class Lockstep {
   int per_ = 10;
   double exit_at_ = kInf;
   Counters c_;
-  std::uint64_t reports_sent_ = 0;
   link::FrameDecoder decoder_;
   SeqCheck seq_;
   std::optional<link::EncodedFrame> out_;  ///< the period's report

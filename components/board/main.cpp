@@ -64,6 +64,17 @@ int main(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
+  } catch (const CLI::ConversionError& e) {
+    // CLI11 names the option and the value; add what was expected.
+    std::string expected = "see --help";
+    for (const CLI::Option* opt : app.get_options()) {
+      const std::string name = opt->get_name();
+      if (std::string(e.what()).find(name + " ") != std::string::npos) {
+        expected = "expected " + opt->get_type_name() + " (" + opt->get_description() + ")";
+      }
+    }
+    std::cerr << "wmr-board: " << e.what() << ": " << expected << "\n";
+    return 2;
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }

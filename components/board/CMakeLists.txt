@@ -13,6 +13,6 @@ if(WMR_BUILD_TESTS)
                                                 GTest::gtest GTest::gtest_main wmr_warnings)
   target_compile_definitions(wmr_board_tests PRIVATE WMR_BOARD_BIN="$<TARGET_FILE:wmr-board>")
   add_dependencies(wmr_board_tests wmr-board)
-  gtest_discover_tests(wmr_board_tests DISCOVERY_TIMEOUT 60
+  gtest_discover_tests(wmr_board_tests TEST_PREFIX "components.board." DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS "components" TIMEOUT 60)
 endif()

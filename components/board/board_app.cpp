@@ -189,6 +189,10 @@ class Endpoint {
     peer_ = false;
   }
 
+  /// What the last poll() said about the descriptor: POLLHUP / POLLERR mean the other end is
+  /// gone (a device's read gives 0 then, just as when nothing is there: VMIN = VTIME = 0).
+  void note_poll(short revents) { hup_ = (revents & (POLLHUP | POLLERR)) != 0; }
+
   /// Reads what is there into `out` (never blocks). pty: a read that does not fail with EIO
   /// means a driver has the slave open. kHangup: the other end is gone (a device is closed).
   Io read_some(std::vector<std::uint8_t>& out) {
@@ -197,17 +201,16 @@ class Endpoint {
     for (;;) {
       const ssize_t n = ::read(fd_, buf, sizeof buf);
       if (n > 0) {
-        peer_ = true;
         out.insert(out.end(), buf, buf + n);
         continue;
       }
       if (n < 0 && errno == EINTR) continue;
-      if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
-        peer_ = true;
-        return Io::kOk;
-      }
-      return hangup();  // 0 (end of file) or EIO: nobody at the other end
+      if (n == 0 || errno == EAGAIN || errno == EWOULDBLOCK) break;  // nothing more there
+      return hangup();                                               // EIO: nobody at the other end
     }
+    if (hup_) return hangup();
+    peer_ = true;
+    return Io::kOk;
   }
 
   Io write_byte(std::uint8_t b) {
@@ -224,6 +227,7 @@ class Endpoint {
  private:
   Io hangup() {
     peer_ = false;
+    hup_ = false;
     if (!pty_mode()) close();
     return Io::kHangup;
   }
@@ -232,6 +236,7 @@ class Endpoint {
   int fd_ = -1;
   std::string path_;
   bool peer_ = false;
+  bool hup_ = false;
   bool link_made_ = false;
 };
 
@@ -537,7 +542,7 @@ class Realtime {
       nfds = 1;
     }
     const timespec ts = to_timespec(deadline - now_s());
-    (void)::ppoll(&pfd, nfds, &ts, signals_.wait_mask());
+    if (::ppoll(&pfd, nfds, &ts, signals_.wait_mask()) > 0) ep_.note_poll(pfd.revents);
   }
 
   // --- input ---
@@ -984,6 +989,7 @@ class Lockstep {
     std::uint64_t k = 0;
     while (g_stop == 0) {
       const double t = static_cast<double>(k) * ts;
+      const double latched_s = now_s();
       const std::optional<robot::DriverReport> report =
           driver.read(static_cast<std::uint32_t>(k), t);
       out_.reset();
@@ -1016,6 +1022,7 @@ class Lockstep {
         j["watchdog_stopped"] = b.watchdog_stopped();
         if (report) {
           j["report_seq"] = static_cast<unsigned>(k & 0xFFU);
+          j["report_latched_s"] = latched_s;
           j["report_sent_s"] = sent_s;
           j["report_ticks_right"] = report->sample.ticks_right;
           j["report_ticks_left"] = report->sample.ticks_left;
@@ -1056,11 +1063,9 @@ class Lockstep {
       nfds = 1;
     }
     const double until = std::min(exit_at_, now + timeout_s);
-    if (until == kInf) {
-      (void)::ppoll(&pfd, nfds, nullptr, signals_.wait_mask());
-    } else {
-      const timespec ts = to_timespec(until - now);
-      (void)::ppoll(&pfd, nfds, &ts, signals_.wait_mask());
+    const timespec ts = to_timespec(until - now);
+    if (::ppoll(&pfd, nfds, until == kInf ? nullptr : &ts, signals_.wait_mask()) > 0) {
+      ep_.note_poll(pfd.revents);
     }
     return g_stop == 0 && now_s() < exit_at_;
   }

@@ -249,7 +249,9 @@ class Trace {
     if (path.empty()) return;
     f_ = std::fopen(path.c_str(), "w");
     if (f_ == nullptr) {
-      throw std::system_error(errno, std::generic_category(), "--trace " + path);
+      const std::string why = std::generic_category().message(errno);
+      throw std::invalid_argument("--trace " + path + ": expected a file that can be written (" +
+                                  why + ")");
     }
   }
   ~Trace() {
@@ -470,8 +472,9 @@ class Realtime {
     log(std::string(g_stop != 0 ? "stopped by a signal"
                                 : "exit after " + num(o_.exit_after_s) + " s") +
         ": " + std::to_string(c_.frames_rx_good) + " commands applied, " +
-        std::to_string(c_.reports_sent) + " reports sent, " + std::to_string(c_.watchdog_trips) +
-        " watchdog trips");
+        std::to_string(c_.reports_sent) + " reports sent intact (" +
+        std::to_string(c_.reports_damaged) + " damaged or to nobody), " +
+        std::to_string(c_.watchdog_trips) + " watchdog trips");
     return 0;
   }
 

@@ -704,13 +704,14 @@ class Realtime {
     // less than (n - 1.25) byte times from its first byte to its last.
     const double now = now_s();
     tx_end_ = now - t > 0.25 * bt_ ? now : t;
-    if (tx_cur_ && tx_cur_->next == tx_cur_->bytes.size) finish_frame();
+    if (tx_cur_ && tx_cur_->next == tx_cur_->bytes.size) finish_frame(now);
     schedule_tx(tx_end_);
   }
 
-  void finish_frame() {
+  /// The current frame's last byte was written at `written_s`.
+  void finish_frame(double written_s) {
     Report r = tx_cur_->report;
-    r.sent_s = tx_end_;
+    r.sent_s = written_s;
     r.state = tx_cur_->damaged ? "damaged" : "sent";
     ++(tx_cur_->damaged ? c_.reports_damaged : c_.reports_sent);
     if (r.period == report_.period) {

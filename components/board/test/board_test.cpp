@@ -48,12 +48,26 @@ int ms(double seconds) {
   return std::max(0, static_cast<int>(std::ceil(seconds * 1e3)));
 }
 
-std::filesystem::path temp_dir() {
-  char tmpl[] = "/tmp/wmr-board-test-XXXXXX";
-  const char* d = ::mkdtemp(tmpl);
-  if (d == nullptr) throw std::runtime_error("mkdtemp");
-  return d;
-}
+/// A temporary directory, removed with what is in it (also when a test fails).
+class TempDir {
+ public:
+  TempDir() {
+    char tmpl[] = "/tmp/wmr-board-test-XXXXXX";
+    const char* d = ::mkdtemp(tmpl);
+    if (d == nullptr) throw std::runtime_error("mkdtemp");
+    path_ = d;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
 
 /// wmr-board as a child process; stdout (and optionally stderr) read through pipes.
 class Board {
@@ -256,7 +270,7 @@ TEST(Board, BadOptionsExitWith2NamingTheOption) {
 }
 
 TEST(Board, ReportsAt20HzPacedAtTheBaud) {
-  const auto dir = temp_dir();
+  const TempDir dir;
   Board b({"--exit-after", "5", "--trace", (dir / "trace.jsonl").string()});
   const std::string path = b.pty();
   ASSERT_FALSE(path.empty());
@@ -291,11 +305,10 @@ TEST(Board, ReportsAt20HzPacedAtTheBaud) {
     const double on_air = l["report_sent_s"].get<double>() - l["report_latched_s"].get<double>();
     EXPECT_GE(on_air, 10 * kByteS - 1e-6);  // never faster than the wire
   }
-  std::filesystem::remove_all(dir);
 }
 
 TEST(Board, WatchdogStopsTheWheelsAfterSilence) {
-  const auto dir = temp_dir();
+  const TempDir dir;
   const auto trace_file = dir / "trace.jsonl";
   Board b({"--exit-after", "5", "--trace", trace_file.string(), "--watchdog-s", "0.25"});
   const std::string path = b.pty();
@@ -340,11 +353,10 @@ TEST(Board, WatchdogStopsTheWheelsAfterSilence) {
   EXPECT_EQ((*stop)["cmd_right_radps"].get<double>(), 0.0);
   EXPECT_EQ((*stop)["counters"]["watchdog_trips"].get<int>(), trips_while_driven + 1);
   EXPECT_EQ((*stop)["counters"]["frames_rx_good"], 12);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(Board, UnplugHangsUpThenANewPtyAndTheLinkFollow) {
-  const auto dir = temp_dir();
+  const TempDir dir;
   const auto link = dir / "board.tty";
   Board b(
       {"--exit-after", "5", "--link", link.string(), "--unplug-at", "0.5", "--unplug-for", "0.4"});
@@ -368,11 +380,10 @@ TEST(Board, UnplugHangsUpThenANewPtyAndTheLinkFollow) {
   }
   EXPECT_EQ(b.wait(5.0, true), 0);
   EXPECT_FALSE(std::filesystem::is_symlink(link));  // removed at exit
-  std::filesystem::remove_all(dir);
 }
 
 TEST(Board, DeadRadioThenReboot) {
-  const auto dir = temp_dir();
+  const TempDir dir;
   const auto trace_file = dir / "trace.jsonl";
   Board b({"--exit-after", "5", "--trace", trace_file.string(), "--dead-at", "0.4", "--dead-for",
            "0.5", "--reboot-at", "1.2"});
@@ -411,7 +422,6 @@ TEST(Board, DeadRadioThenReboot) {
       EXPECT_LE(trace[i]["cycle"].get<int>(), 10);
     }
   }
-  std::filesystem::remove_all(dir);
 }
 
 /// A frame as sent, with the CRC computed over what is given (flags may be invalid).
@@ -425,7 +435,7 @@ std::vector<std::uint8_t> raw_command(std::uint8_t seq, std::uint8_t flags, std:
 }
 
 TEST(Board, RefusesWhatIsNotANewValidCommand) {
-  const auto dir = temp_dir();
+  const TempDir dir;
   const auto trace_file = dir / "trace.jsonl";
   Board b({"--exit-after", "5", "--trace", trace_file.string()});
   const std::string path = b.pty();
@@ -461,11 +471,10 @@ TEST(Board, RefusesWhatIsNotANewValidCommand) {
   EXPECT_EQ(c["refused_bad_length"], 1);
   EXPECT_EQ(c["refused_not_command"], 1);
   EXPECT_EQ(c["refused_old"], 1);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(Board, GarbledLinkIsRefusedNotApplied) {
-  const auto dir = temp_dir();
+  const TempDir dir;
   const auto trace_file = dir / "trace.jsonl";
   Board b({"--exit-after", "5", "--trace", trace_file.string(), "--drop-bytes", "0.03",
            "--flip-bits", "0.03", "--noise-bursts", "4", "--fault-seed", "7"});
@@ -498,7 +507,6 @@ TEST(Board, GarbledLinkIsRefusedNotApplied) {
       EXPECT_EQ(cmd["level_left"], -30);
     }
   }
-  std::filesystem::remove_all(dir);
 }
 
 /// The commands of the lockstep runs: a drive with turns, a reversal and a stop.
@@ -517,7 +525,7 @@ void lockstep_equals_in_process(const std::string& profile) {
   constexpr std::uint32_t kPeriods = 300;
   constexpr std::uint64_t kSeed = 3;
   const wmr::Pose2 start{-1.0, 0.5, 0.3};
-  const auto dir = temp_dir();
+  const TempDir dir;
   const auto trace_file = dir / "trace.jsonl";
   Board b({"--lockstep", "--profile", profile, "--seed", std::to_string(kSeed), "--initial-pose",
            "-1,0.5,0.3", "--trace", trace_file.string()});
@@ -569,7 +577,6 @@ void lockstep_equals_in_process(const std::string& profile) {
   EXPECT_EQ(trace.back()["counters"]["frames_rx_good"], kPeriods);
   EXPECT_EQ(trace.back()["counters"]["superseded"], twin.status().counters.superseded);
   EXPECT_GT(std::hypot(p.x - start.x, p.y - start.y), 1.0);  // it did drive
-  std::filesystem::remove_all(dir);
 }
 
 TEST(Board, LockstepSupermarioEqualsTheInProcessEmulator) {

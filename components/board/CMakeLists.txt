@@ -2,8 +2,8 @@
 # or a device). Not a DDS process: it links the serial helpers and the core model only.
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(wmr-board main.cpp board_app.cpp)
-target_link_libraries(wmr-board PRIVATE wmr_serial CLI11::CLI11 nlohmann_json::nlohmann_json
-                                        wmr_warnings)
+target_link_libraries(wmr-board PRIVATE wmr_serial wmr_config CLI11::CLI11
+                                        nlohmann_json::nlohmann_json wmr_warnings)
 
 if(WMR_BUILD_TESTS)
   # wmr-board as a process over its pty: pacing, rate, watchdog, unplug, faults, and lockstep

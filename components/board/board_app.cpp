@@ -19,6 +19,7 @@
 #include <system_error>
 #include <vector>
 
+#include "wmr/config/run_settings.hpp"
 #include "wmr/link/serial_frame.hpp"
 #include "wmr/robot/emulator_driver.hpp"
 #include "wmr/robot/wheel_board.hpp"
@@ -402,14 +403,13 @@ class SeqCheck {
 
 robot::WheelBoardConfig board_config(const BoardOptions& o) {
   robot::WheelBoardConfig c;
-  c.emulator = robot::make_profile(o.profile);
-  c.emulator.seed = o.seed;
+  c.emulator = run_config(o).robot;
   c.watchdog_s = o.watchdog_s;
   return c;
 }
 
 int steps_per_period(const BoardOptions& o, const robot::EmulatorConfig& e) {
-  return static_cast<int>(std::lround(o.period_s / e.inner_period_s));
+  return static_cast<int>(std::lround(run_config(o).period_s / e.inner_period_s));
 }
 
 void add_state(json& j, const robot::Emulator& e) {
@@ -454,9 +454,10 @@ class Realtime {
     g_log_t0 = t0_;
     ep_.open();
     log("real time: profile " + o_.profile + ", T_c " + num(tc_) + " s, period " +
-        num(o_.period_s) + " s, " + std::to_string(o_.baud) + " bit/s (" + num(bt_ * 1e3) +
-        " ms a byte), board watchdog " + (o_.watchdog_s > 0 ? num(o_.watchdog_s) + " s" : "off") +
-        ", on " + (ep_.pty_mode() ? "pty " : "device ") + ep_.path());
+        num(run_config(o_).period_s) + " s, " + std::to_string(o_.baud) + " bit/s (" +
+        num(bt_ * 1e3) + " ms a byte), board watchdog " +
+        (o_.watchdog_s > 0 ? num(o_.watchdog_s) + " s" : "off") + ", on " +
+        (ep_.pty_mode() ? "pty " : "device ") + ep_.path());
     if (o_.faults.noise_bursts > 0.0) {
       next_burst_ = t0_ + rng_noise_.exponential(o_.faults.noise_bursts);
     }
@@ -966,8 +967,8 @@ class Lockstep {
  public:
   Lockstep(const BoardOptions& o, const Signals& signals)
       : o_(o), signals_(signals), ep_(o), trace_(o.trace), seq_(kInf) {
-    // The in-process simulator's configuration (sim::make_run_config), radio losses off.
-    const sim::RunConfig rc = sim::make_run_config(o.profile, o.seed);
+    // The in-process simulator's configuration (config::build_run_config), radio losses off.
+    const sim::RunConfig rc = run_config(o);
     cfg_.board.emulator = rc.robot;
     cfg_.board.watchdog_s = o.watchdog_s;
     cfg_.uplink = rc.uplink;
@@ -985,11 +986,11 @@ class Lockstep {
     exit_at_ = o_.exit_after_s > 0.0 ? t0 + o_.exit_after_s : kInf;
     robot::EmulatorDriver driver(cfg_, o_.initial_pose);
     ep_.open();
-    log("lockstep: profile " + o_.profile + ", period " + num(o_.period_s) + " s, radio model " +
-        (cfg_.uplink ? "on" : "off") + ", board watchdog " +
+    log("lockstep: profile " + o_.profile + ", period " + num(run_config(o_).period_s) +
+        " s, radio model " + (cfg_.uplink ? "on" : "off") + ", board watchdog " +
         (o_.watchdog_s > 0 ? num(o_.watchdog_s) + " s" : "off") + ", on " +
         (ep_.pty_mode() ? "pty " : "device ") + ep_.path() + ": one report per command frame");
-    const double ts = o_.period_s;
+    const double ts = run_config(o_).period_s;
     std::uint64_t k = 0;
     while (g_stop == 0) {
       const double t = static_cast<double>(k) * ts;
@@ -1208,6 +1209,12 @@ Pose2 parse_pose(std::string_view text) {
   return p;
 }
 
+sim::RunConfig run_config(const BoardOptions& o) {
+  sim::RunConfig rc = config::build_run_config(o.profile, o.seed, o.sets);
+  if (o.period_s != 0.0) rc.period_s = o.period_s;
+  return rc;
+}
+
 void validate(const BoardOptions& o) {
   try {
     (void)serial::baud_constant(o.baud);
@@ -1215,16 +1222,18 @@ void validate(const BoardOptions& o) {
     throw std::invalid_argument(std::string("--") + e.what());
   }
   robot::EmulatorConfig e;
+  double period_s = 0.0;
   try {
-    e = robot::make_profile(o.profile);
+    const sim::RunConfig rc = config::build_run_config(o.profile, o.seed, o.sets);
+    e = rc.robot;
+    period_s = o.period_s != 0.0 ? o.period_s : rc.period_s;
   } catch (const std::invalid_argument& ex) {
-    throw std::invalid_argument(std::string("--profile: ") + ex.what());
+    throw std::invalid_argument(std::string("--profile/--set: ") + ex.what());
   }
   const double tc = e.inner_period_s;
-  const double ratio = o.period_s / tc;
-  require(std::isfinite(o.period_s) && ratio >= 1.0 && std::abs(ratio - std::round(ratio)) < 1e-9,
-          "--period-s " + num(o.period_s),
-          "a whole multiple of T_c = " + num(tc) + " s (e.g. 0.05)");
+  const double ratio = period_s / tc;
+  require(std::isfinite(period_s) && ratio >= 1.0 && std::abs(ratio - std::round(ratio)) < 1e-9,
+          "--period-s " + num(period_s), "a whole multiple of T_c = " + num(tc) + " s (e.g. 0.05)");
   require(std::isfinite(o.watchdog_s) && o.watchdog_s >= 0.0, "--watchdog-s " + num(o.watchdog_s),
           "a time >= 0 s (0: no board watchdog)");
   require(std::isfinite(o.exit_after_s) && o.exit_after_s >= 0.0,

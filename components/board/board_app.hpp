@@ -19,8 +19,10 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "wmr/kinematics/types.hpp"
+#include "wmr/sim/runner.hpp"
 
 namespace wmr::board_app {
 
@@ -47,9 +49,12 @@ struct BoardOptions {
   int baud = 4800;
   std::string profile = "supermario";
   std::uint64_t seed = 1;
+  /// --set key=value: the run configuration of the components (config::build_run_config), so the
+  /// board's model is the one the in-process emulator would run (robot.*, radio.*, period_s).
+  std::vector<std::string> sets;
   Pose2 initial_pose;
   double watchdog_s = 0.25;  ///< the board's watchdog (0: off)
-  double period_s = 0.05;    ///< control period, a whole multiple of T_c
+  double period_s = 0.0;     ///< control period, a multiple of T_c (0: the run config's, 0.05 s)
   bool lockstep = false;
   std::string trace;          ///< JSON Lines file, one object per period ("" = none)
   double exit_after_s = 0.0;  ///< 0: run until SIGINT/SIGTERM
@@ -58,6 +63,10 @@ struct BoardOptions {
 
 /// "x,y,theta" (m, m, rad). @throws std::invalid_argument naming the text and the format.
 Pose2 parse_pose(std::string_view text);
+
+/// The run configuration of `options` (profile, seed, --set), period_s filled in.
+/// @throws std::invalid_argument naming the bad setting.
+sim::RunConfig run_config(const BoardOptions& options);
 
 /// @throws std::invalid_argument naming the option, the bad value and what was expected.
 void validate(const BoardOptions& options);

@@ -17,6 +17,7 @@
 #include <system_error>
 
 #include "board_app.hpp"
+#include "wmr/config/task_file.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"wmr-board: SuperMARIO's wheel boards and radio modem on a tty (docs/PROTOCOL.md)"};
@@ -35,13 +36,21 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--seed", o.seed, "seed of the emulator (and of the lockstep radio model)")
       ->capture_default_str();
-  app.add_option("--initial-pose", pose, "initial posture x,y,theta (m, m, rad)")
-      ->capture_default_str();
+  auto* pose_opt = app.add_option("--initial-pose", pose, "initial posture x,y,theta (m, m, rad)")
+                       ->capture_default_str();
+  std::string pose_from;
+  app.add_option("--initial-pose-from", pose_from,
+                 "the initial posture of this task file (its initial_pose)")
+      ->excludes(pose_opt);
+  app.add_option("--set", o.sets,
+                 "run configuration key=value, as the components take it (robot.*, period_s; "
+                 "repeatable)");
   app.add_option("--watchdog-s", o.watchdog_s,
                  "the board stops its wheels when no valid command came for this long (0: off)")
       ->capture_default_str();
-  app.add_option("--period-s", o.period_s, "control period: one report each, a multiple of T_c")
-      ->capture_default_str();
+  app.add_option("--period-s", o.period_s,
+                 "control period: one report each, a multiple of T_c (default: the run "
+                 "configuration's, 0.05 s)");
   app.add_option("--trace", o.trace, "write one JSON object per period to FILE (JSON Lines)");
   app.add_option("--exit-after", o.exit_after_s, "exit after S seconds (0: run until a signal)")
       ->capture_default_str();
@@ -82,9 +91,10 @@ int main(int argc, char** argv) {
     if (dead->count() > 0) f.dead_at_s = dead_at;
     if (reboot->count() > 0) f.reboot_at_s = reboot_at;
     if (unplug->count() > 0) f.unplug_at_s = unplug_at;
-    o.initial_pose = wmr::board_app::parse_pose(pose);
+    o.initial_pose = pose_from.empty() ? wmr::board_app::parse_pose(pose)
+                                       : wmr::config::load_task_file(pose_from).initial_pose;
     wmr::board_app::validate(o);
-  } catch (const std::invalid_argument& e) {
+  } catch (const std::exception& e) {
     std::cerr << "wmr-board: " << e.what() << "\n";
     return 2;
   }

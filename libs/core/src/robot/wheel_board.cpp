@@ -38,9 +38,9 @@ void WheelBoard::command(const link::CommandFrame& frame) noexcept {
 void WheelBoard::step_inner() noexcept {
   if (watchdog_cycles_ != 0 && !watchdog_stopped_ &&
       cycles_ - last_command_cycle_ >= watchdog_cycles_) {
+    if (emulator_.quantised_command() != WheelSpeeds{}) ++counters_.watchdog_trips;  // running
     emulator_.command({});
     watchdog_stopped_ = true;
-    ++counters_.watchdog_trips;
   }
   emulator_.step_inner();
   ++cycles_;

@@ -1,5 +1,5 @@
 #pragma once
-/// @file SuperMARIO's wheel boards as firmware (docs/PROTOCOL.md, "What the board does"): the
+/// @file SuperMARIO's wheel boards as firmware (docs/PROTOCOL.md, "What the boards must do"): the
 /// emulated wheels (robot::Emulator: PID at T_c, 8-bit commands, 16-bit counters) plus what a
 /// board must do on its own — hold the last good command, stop the wheels when no valid command
 /// came for `watchdog_s` (the board's watchdog, independent of the robot process's), count its
@@ -24,7 +24,7 @@ struct WheelBoardConfig {
 
 struct WheelBoardCounters {
   std::uint64_t commands = 0;        ///< commands applied
-  std::uint64_t watchdog_trips = 0;  ///< times the watchdog stopped running wheels
+  std::uint64_t watchdog_trips = 0;  ///< times the watchdog stopped wheels that had a command
   std::uint64_t reports = 0;         ///< reports latched
 };
 

@@ -24,6 +24,8 @@ std::string_view type_name(MessageKind kind) noexcept {
       return TaskStatus::kTypeName;
     case MessageKind::kClock:
       return Clock::kTypeName;
+    case MessageKind::kRobotStatus:
+      return RobotStatus::kTypeName;
   }
   return "?";
 }

@@ -33,11 +33,13 @@ enum Domain : std::uint32_t {
   kSuiteFlow = 19,
   kSuiteKeyedInstances = 20,
   kSuiteAcks = 21,
+  kSuiteRobotStatus = 22,
   kSuiteLast = 39,
   // test_interop.cpp
   kInteropFastToCyclone = 81,
   kInteropCycloneToFast = 82,
   kInteropRadio = 83,
+  kInteropRobotStatus = 84,
   // test_fastdds.cpp
   kFastFlowMeasured = 90,
   kFastFlowUnlimited = 91,

@@ -66,5 +66,27 @@ TEST(Interop, RadioProfileBothWays) {
   cross<Pose>(*cyclone, *fast, qos::kState, 1);
 }
 
+TEST(Interop, RobotStatusStateBothWaysAndToALateRecorder) {
+  // robot_status's own profile, both ways; then a late `command` reader (the recorder's) of the
+  // other vendor gets the newest status of a `state` writer.
+  auto fast = make_participant(options(kInteropRobotStatus, "fastdds"));
+  auto cyclone = make_participant(options(kInteropRobotStatus, "cyclonedds"));
+  cross<RobotStatus>(*fast, *cyclone, qos::kState, 1);
+  cross<RobotStatus>(*cyclone, *fast, qos::kState, 1);
+  for (auto [from, to] :
+       {std::pair{fast.get(), cyclone.get()}, std::pair{cyclone.get(), fast.get()}}) {
+    SCOPED_TRACE(std::string(from->backend()) + " -> late " + std::string(to->backend()));
+    const std::string topic =
+        topic_name("late_" + std::string(from->backend()), topics::kRobotStatus);
+    Writer<RobotStatus> writer(*from, topic, qos::kState);
+    for (int i = 1; i <= 3; ++i)
+      ASSERT_EQ(writer.write(make_sample<RobotStatus>(i)), WriteResult::kOk);
+    Reader<RobotStatus> recorder(*to, topic, qos::kCommand);
+    const auto got = take_n(recorder, 1, 10s);
+    ASSERT_EQ(got.size(), 1u);
+    EXPECT_EQ(differences(make_sample<RobotStatus>(3), got[0]), std::vector<std::string>{});
+  }
+}
+
 }  // namespace
 }  // namespace wmr::bus::test

@@ -50,6 +50,7 @@ TEST(BusSuite, EveryTopicTypeArrivesFieldByField) {
   round_trip<Task>(*pub, *sub, "task");
   round_trip<TaskStatus>(*pub, *sub, "task_status");
   round_trip<Clock>(*pub, *sub, "clock");
+  round_trip<RobotStatus>(*pub, *sub, "robot_status");
 }
 
 TEST(BusSuite, KeyedInstancesAreKeptApart) {
@@ -146,6 +147,34 @@ TEST(BusQos, StateLateJoinerGetsTheLastValue) {
   EXPECT_EQ(got[0], make_sample<Pose>(5));
   std::this_thread::sleep_for(200ms);
   EXPECT_TRUE(take_all(reader).empty()) << "keep last 1: only the last value is replayed";
+}
+
+TEST(BusQos, RobotStatusLateJoinersGetTheNewestStatus) {
+  // robot_status: `state` writers (the robot). A late tool (`state`) and a late recorder
+  // (`command`, keep last 64: components/recorder) both get the newest status, then the next.
+  auto pub = participant(kSuiteRobotStatus, "robot");
+  const std::string topic = topic_name("suite", topics::kRobotStatus);
+  Writer<RobotStatus> writer(*pub, topic, qos::kState);
+  for (int i = 1; i <= 3; ++i)
+    ASSERT_EQ(writer.write(make_sample<RobotStatus>(i)), WriteResult::kOk);
+  auto sub = participant(kSuiteRobotStatus, "late");
+  Reader<RobotStatus> tool(*sub, topic, qos::kState);
+  Reader<RobotStatus> recorder(*sub, topic, qos::kCommand);
+  for (auto* r : {&tool, &recorder}) {
+    const auto got = take_n(*r, 1);
+    ASSERT_EQ(got.size(), 1u);
+    EXPECT_EQ(differences(make_sample<RobotStatus>(3), got[0]), std::vector<std::string>{});
+  }
+  std::this_thread::sleep_for(200ms);
+  EXPECT_TRUE(take_all(tool).empty()) << "keep last 1: only the newest status is replayed";
+  EXPECT_TRUE(take_all(recorder).empty()) << "the writer keeps only the newest status";
+  EXPECT_EQ(tool.status().incompatible_qos + recorder.status().incompatible_qos, 0u);
+  ASSERT_EQ(writer.write(make_sample<RobotStatus>(4)), WriteResult::kOk);
+  for (auto* r : {&tool, &recorder}) {
+    const auto got = take_n(*r, 1);
+    ASSERT_EQ(got.size(), 1u);
+    EXPECT_EQ(got[0].seq, make_sample<RobotStatus>(4).seq);
+  }
 }
 
 TEST(BusQos, RadioMissedDeadlineRaisesTheEvent) {

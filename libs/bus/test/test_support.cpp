@@ -60,6 +60,11 @@ std::uint32_t u(int i, int field) {
 std::int64_t stamp(int i) {
   return 1'700'000'000'123'456'789LL + 50'000'000LL * i;
 }
+/// Above 2^32 (field << 40), so that a counter cut to 32 bits is seen.
+std::uint64_t u64(int i, int field) {
+  return (static_cast<std::uint64_t>(field) << 40) + 1000u * static_cast<std::uint64_t>(i) +
+         static_cast<std::uint64_t>(field);
+}
 }  // namespace
 
 template <>
@@ -207,6 +212,39 @@ Clock make_sample<Clock>(int i) {
   m.sim_time_ns = 50'000'000LL * (i + 3);
   m.step = u(i, 3);
   m.measured = true;
+  return m;
+}
+
+template <>
+RobotStatus make_sample<RobotStatus>(int i) {
+  RobotStatus m;
+  m.robot = "mario";
+  m.seq = u(i, 1);
+  m.stamp_ns = stamp(i);
+  m.period = u(i, 3);
+  m.driver = "serial";
+  m.device = "/dev/serial/by-id/usb-FTDI_FT232R_USB_UART_A9K3L2QX-if00-port0";
+  m.link_state = kLinkDown;
+  m.link_reason = "/dev/ttyUSB0: no encoder frame for " + std::to_string(i + 5) + " periods";
+  m.accepted = u64(i, 8);
+  m.non_finite = u64(i, 9);
+  m.out_of_range = u64(i, 10);
+  m.out_of_sequence = u64(i, 11);
+  m.stale = u64(i, 12);
+  m.watchdog_stops = u64(i, 13);
+  m.frames_rx = u64(i, 14);
+  m.frames_tx = u64(i, 15);
+  m.bytes_rx = u64(i, 16);
+  m.bytes_tx = u64(i, 17);
+  m.crc_errors = u64(i, 18);
+  m.bad_frames = u64(i, 19);
+  m.resyncs = u64(i, 20);
+  m.seq_gaps = u64(i, 21);
+  m.duplicates = u64(i, 22);
+  m.frames_lost = u64(i, 23);
+  m.superseded = u64(i, 24);
+  m.link_downs = u64(i, 25);
+  m.reconnects = 0x8000'0000'0000'0000ULL + u64(i, 26);  // the top bit: unsigned end to end
   return m;
 }
 

@@ -46,6 +46,23 @@ TEST(BusMessages, TopicTableCoversEveryTypeWithAKnownProfile) {
   EXPECT_EQ(kinds.size(), std::tuple_size_v<AllMessages>);
 }
 
+TEST(BusMessages, TopicTableSaysWhichTopicsArePerPeriod) {
+  std::set<std::string_view> per_period;
+  for (const auto& t : kTopicTable) {
+    if (t.per_period) per_period.insert(t.suffix);
+    if (t.suffix == topics::kRobotStatus) {
+      EXPECT_EQ(t.kind, MessageKind::kRobotStatus);
+      EXPECT_EQ(t.profile, qos::kState);
+    }
+  }
+  EXPECT_EQ(per_period,
+            (std::set<std::string_view>{topics::kWheelCmd, topics::kEncoders, topics::kGroundTruth,
+                                        topics::kPose, topics::kReference, topics::kControlState,
+                                        topics::kClock}));
+  EXPECT_EQ(type_name(MessageKind::kRobotStatus), "wmr::msg::RobotStatus");
+  EXPECT_EQ(topic_name("mario", topics::kRobotStatus), "mario/robot_status");
+}
+
 TEST(BusMessages, DifferencesNameTheField) {
   const Task a = make_sample<Task>(1);
   Task b = a;

@@ -13,6 +13,7 @@
 #include "ground_truth.h"
 #include "pose.h"
 #include "reference_sample.h"
+#include "robot_status.h"
 #include "task.h"
 #include "task_status.h"
 #include "wheel_command.h"
@@ -48,6 +49,7 @@ WMR_BUS_CYCLONE_TYPES(ControlState);
 WMR_BUS_CYCLONE_TYPES(Task);
 WMR_BUS_CYCLONE_TYPES(TaskStatus);
 WMR_BUS_CYCLONE_TYPES(Clock);
+WMR_BUS_CYCLONE_TYPES(RobotStatus);
 #undef WMR_BUS_CYCLONE_TYPES
 
 bool to_cyclonedds(const WheelCommand& in, wmr_msg_WheelCommand& out,
@@ -73,5 +75,7 @@ bool to_cyclonedds(const TaskStatus& in, wmr_msg_TaskStatus& out, Scratch<TaskSt
 bool from_cyclonedds(const wmr_msg_TaskStatus& in, TaskStatus& out) noexcept;
 bool to_cyclonedds(const Clock& in, wmr_msg_Clock& out, Scratch<Clock>&) noexcept;
 bool from_cyclonedds(const wmr_msg_Clock& in, Clock& out) noexcept;
+bool to_cyclonedds(const RobotStatus& in, wmr_msg_RobotStatus& out, Scratch<RobotStatus>&) noexcept;
+bool from_cyclonedds(const wmr_msg_RobotStatus& in, RobotStatus& out) noexcept;
 
 }  // namespace wmr::bus::cyclonedds

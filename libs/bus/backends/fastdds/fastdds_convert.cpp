@@ -314,4 +314,65 @@ bool from_fastdds(const wmr::msg::Clock& in, Clock& out) noexcept {
   return true;
 }
 
+bool to_fastdds(const RobotStatus& in, wmr::msg::RobotStatus& out) noexcept {
+  put(in.robot, out.robot());
+  out.seq(in.seq);
+  out.stamp_ns(in.stamp_ns);
+  out.period(in.period);
+  put(in.driver, out.driver());
+  put(in.device, out.device());
+  out.link_state(in.link_state);
+  put(in.link_reason, out.link_reason());
+  out.accepted(in.accepted);
+  out.non_finite(in.non_finite);
+  out.out_of_range(in.out_of_range);
+  out.out_of_sequence(in.out_of_sequence);
+  out.stale(in.stale);
+  out.watchdog_stops(in.watchdog_stops);
+  out.frames_rx(in.frames_rx);
+  out.frames_tx(in.frames_tx);
+  out.bytes_rx(in.bytes_rx);
+  out.bytes_tx(in.bytes_tx);
+  out.crc_errors(in.crc_errors);
+  out.bad_frames(in.bad_frames);
+  out.resyncs(in.resyncs);
+  out.seq_gaps(in.seq_gaps);
+  out.duplicates(in.duplicates);
+  out.frames_lost(in.frames_lost);
+  out.superseded(in.superseded);
+  out.link_downs(in.link_downs);
+  out.reconnects(in.reconnects);
+  return true;
+}
+bool from_fastdds(const wmr::msg::RobotStatus& in, RobotStatus& out) noexcept {
+  get(in.robot(), out.robot);
+  out.seq = in.seq();
+  out.stamp_ns = in.stamp_ns();
+  out.period = in.period();
+  get(in.driver(), out.driver);
+  get(in.device(), out.device);
+  out.link_state = in.link_state();
+  get(in.link_reason(), out.link_reason);
+  out.accepted = in.accepted();
+  out.non_finite = in.non_finite();
+  out.out_of_range = in.out_of_range();
+  out.out_of_sequence = in.out_of_sequence();
+  out.stale = in.stale();
+  out.watchdog_stops = in.watchdog_stops();
+  out.frames_rx = in.frames_rx();
+  out.frames_tx = in.frames_tx();
+  out.bytes_rx = in.bytes_rx();
+  out.bytes_tx = in.bytes_tx();
+  out.crc_errors = in.crc_errors();
+  out.bad_frames = in.bad_frames();
+  out.resyncs = in.resyncs();
+  out.seq_gaps = in.seq_gaps();
+  out.duplicates = in.duplicates();
+  out.frames_lost = in.frames_lost();
+  out.superseded = in.superseded();
+  out.link_downs = in.link_downs();
+  out.reconnects = in.reconnects();
+  return true;
+}
+
 }  // namespace wmr::bus::fastdds

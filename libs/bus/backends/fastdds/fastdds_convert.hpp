@@ -10,6 +10,7 @@
 #include "ground_truthPubSubTypes.h"
 #include "posePubSubTypes.h"
 #include "reference_samplePubSubTypes.h"
+#include "robot_statusPubSubTypes.h"
 #include "taskPubSubTypes.h"
 #include "task_statusPubSubTypes.h"
 #include "wheel_commandPubSubTypes.h"
@@ -65,6 +66,11 @@ struct Types<Clock> {
   using Gen = wmr::msg::Clock;
   using PubSub = wmr::msg::ClockPubSubType;
 };
+template <>
+struct Types<RobotStatus> {
+  using Gen = wmr::msg::RobotStatus;
+  using PubSub = wmr::msg::RobotStatusPubSubType;
+};
 
 bool to_fastdds(const WheelCommand& in, wmr::msg::WheelCommand& out) noexcept;
 bool from_fastdds(const wmr::msg::WheelCommand& in, WheelCommand& out) noexcept;
@@ -85,5 +91,7 @@ bool to_fastdds(const TaskStatus& in, wmr::msg::TaskStatus& out) noexcept;
 bool from_fastdds(const wmr::msg::TaskStatus& in, TaskStatus& out) noexcept;
 bool to_fastdds(const Clock& in, wmr::msg::Clock& out) noexcept;
 bool from_fastdds(const wmr::msg::Clock& in, Clock& out) noexcept;
+bool to_fastdds(const RobotStatus& in, wmr::msg::RobotStatus& out) noexcept;
+bool from_fastdds(const wmr::msg::RobotStatus& in, RobotStatus& out) noexcept;
 
 }  // namespace wmr::bus::fastdds

@@ -5,9 +5,9 @@
 ///
 /// Mapping (see docs/BUS.md): `string<N>` → BoundedString<N>; bounded `sequence<T, N>` →
 /// std::vector<T> (checked against N when written: WriteResult::kInvalid); `unsigned long` →
-/// std::uint32_t; `long long` → std::int64_t; `unsigned short` → std::uint16_t; `octet` →
-/// std::uint8_t; IDL enums → enum classes with the same order. `@key` fields are listed in
-/// `kKeys` (documentation; the IDL is the source of truth).
+/// std::uint32_t; `long long` → std::int64_t; `unsigned long long` → std::uint64_t;
+/// `unsigned short` → std::uint16_t; `octet` → std::uint8_t; IDL enums → enum classes with the same
+/// order. `@key` fields are listed in `kKeys` (documentation; the IDL is the source of truth).
 
 #include <cstdint>
 #include <stdexcept>
@@ -23,6 +23,9 @@ namespace wmr::bus {
 inline constexpr std::size_t kRobotNameMax = 32;       ///< `string<32>` robot names (the key)
 inline constexpr std::size_t kNameMax = 32;            ///< `string<32>` law, parameter, type names
 inline constexpr std::size_t kStatusMessageMax = 128;  ///< `string<128>` TaskStatus::message
+inline constexpr std::size_t kDriverNameMax = 16;      ///< `string<16>` RobotStatus::driver
+inline constexpr std::size_t kDevicePathMax = 64;      ///< `string<64>` RobotStatus::device
+inline constexpr std::size_t kLinkReasonMax = 128;     ///< `string<128>` RobotStatus::link_reason
 inline constexpr std::size_t kTaskParamsMax = 32;      ///< Task::params
 inline constexpr std::size_t kTrajectoryParamsMax = 16;  ///< TrajectorySpec::params
 inline constexpr std::size_t kWaypointsMax = 64;         ///< TrajectorySpec::waypoints
@@ -41,6 +44,7 @@ enum class MessageKind : std::uint8_t {
   kTask,
   kTaskStatus,
   kClock,
+  kRobotStatus,
 };
 
 /// `idl/wheel_command.idl`. Topic `<robot>/wheel_cmd`, QoS `radio`.
@@ -235,9 +239,52 @@ struct Clock {
   friend bool operator==(const Clock&, const Clock&) = default;
 };
 
+/// RobotStatus::link_state (robot::LinkState, same values).
+inline constexpr std::uint8_t kLinkUp = 0;
+inline constexpr std::uint8_t kLinkDown = 1;
+
+/// `idl/robot_status.idl`. Topic `<robot>/robot_status`, QoS `state`: published by the robot about
+/// once a second and whenever its link state changes (not per period). Counters count since the
+/// robot process started: the command guard's (robot::GuardCounters), then the link's
+/// (robot::LinkCounters).
+struct RobotStatus {
+  static constexpr MessageKind kKind = MessageKind::kRobotStatus;
+  static constexpr std::string_view kTypeName = "wmr::msg::RobotStatus";
+  RobotName robot;                            ///< key
+  std::uint32_t seq = 0;                      ///< +1 per status
+  std::int64_t stamp_ns = 0;                  ///< ns, the stamp of its period
+  std::uint32_t period = 0;                   ///< the robot's current control period k
+  BoundedString<kDriverNameMax> driver;       ///< "emulator" or "serial"
+  BoundedString<kDevicePathMax> device;       ///< serial device path ("" for the emulator)
+  std::uint8_t link_state = kLinkUp;          ///< kLinkUp, kLinkDown
+  BoundedString<kLinkReasonMax> link_reason;  ///< why the link is down ("" while up)
+  // the command guard
+  std::uint64_t accepted = 0;
+  std::uint64_t non_finite = 0;
+  std::uint64_t out_of_range = 0;
+  std::uint64_t out_of_sequence = 0;
+  std::uint64_t stale = 0;
+  std::uint64_t watchdog_stops = 0;  ///< periods in which the watchdog stopped the wheels
+  // the link
+  std::uint64_t frames_rx = 0;
+  std::uint64_t frames_tx = 0;
+  std::uint64_t bytes_rx = 0;
+  std::uint64_t bytes_tx = 0;
+  std::uint64_t crc_errors = 0;
+  std::uint64_t bad_frames = 0;
+  std::uint64_t resyncs = 0;
+  std::uint64_t seq_gaps = 0;
+  std::uint64_t duplicates = 0;
+  std::uint64_t frames_lost = 0;
+  std::uint64_t superseded = 0;
+  std::uint64_t link_downs = 0;
+  std::uint64_t reconnects = 0;
+  friend bool operator==(const RobotStatus&, const RobotStatus&) = default;
+};
+
 /// Every topic type, in MessageKind order.
 using AllMessages = std::tuple<WheelCommand, EncoderSample, Pose, GroundTruth, ReferenceSample,
-                               ControlState, Task, TaskStatus, Clock>;
+                               ControlState, Task, TaskStatus, Clock, RobotStatus>;
 
 /// A topic type: one of AllMessages.
 template <class T>
@@ -372,6 +419,36 @@ constexpr auto fields_of(const Clock*) {
   return std::tuple{field("seq", &T::seq), field("sim_time_ns", &T::sim_time_ns),
                     field("step", &T::step), field("measured", &T::measured)};
 }
+constexpr auto fields_of(const RobotStatus*) {
+  using T = RobotStatus;
+  return std::tuple{field("robot", &T::robot),
+                    field("seq", &T::seq),
+                    field("stamp_ns", &T::stamp_ns),
+                    field("period", &T::period),
+                    field("driver", &T::driver),
+                    field("device", &T::device),
+                    field("link_state", &T::link_state),
+                    field("link_reason", &T::link_reason),
+                    field("accepted", &T::accepted),
+                    field("non_finite", &T::non_finite),
+                    field("out_of_range", &T::out_of_range),
+                    field("out_of_sequence", &T::out_of_sequence),
+                    field("stale", &T::stale),
+                    field("watchdog_stops", &T::watchdog_stops),
+                    field("frames_rx", &T::frames_rx),
+                    field("frames_tx", &T::frames_tx),
+                    field("bytes_rx", &T::bytes_rx),
+                    field("bytes_tx", &T::bytes_tx),
+                    field("crc_errors", &T::crc_errors),
+                    field("bad_frames", &T::bad_frames),
+                    field("resyncs", &T::resyncs),
+                    field("seq_gaps", &T::seq_gaps),
+                    field("duplicates", &T::duplicates),
+                    field("frames_lost", &T::frames_lost),
+                    field("superseded", &T::superseded),
+                    field("link_downs", &T::link_downs),
+                    field("reconnects", &T::reconnects)};
+}
 
 std::string_view to_string(TaskKind k) noexcept;
 std::string_view to_string(TaskState s) noexcept;
@@ -399,6 +476,8 @@ auto dispatch(MessageKind kind, F&& f) {
       return f.template operator()<TaskStatus>();
     case MessageKind::kClock:
       return f.template operator()<Clock>();
+    case MessageKind::kRobotStatus:
+      return f.template operator()<RobotStatus>();
   }
   throw std::invalid_argument("unknown message kind");
 }

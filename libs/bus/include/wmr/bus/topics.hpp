@@ -33,6 +33,7 @@ inline constexpr std::string_view kControlState = "control_state";
 inline constexpr std::string_view kTask = "task";
 inline constexpr std::string_view kTaskStatus = "task_status";
 inline constexpr std::string_view kClock = "clock";
+inline constexpr std::string_view kRobotStatus = "robot_status";
 }  // namespace topics
 
 /// One row of the topic table.
@@ -40,19 +41,24 @@ struct TopicInfo {
   std::string_view suffix;   ///< e.g. "wheel_cmd"
   MessageKind kind;          ///< its type
   std::string_view profile;  ///< its QoS profile
+  /// One sample per control period (seq = k): in lockstep it uses the keep-all `lockstep` profile
+  /// instead (component::Context::qos). False for task, task_status and robot_status, which keep
+  /// their profile in both modes.
+  bool per_period;
 };
 
 /// Every topic of the system, with its type and profile (the table of ARCHITECTURE.md).
-inline constexpr std::array<TopicInfo, 9> kTopicTable{{
-    {topics::kWheelCmd, MessageKind::kWheelCommand, qos::kRadio},
-    {topics::kEncoders, MessageKind::kEncoderSample, qos::kRadio},
-    {topics::kGroundTruth, MessageKind::kGroundTruth, qos::kTelemetry},
-    {topics::kPose, MessageKind::kPose, qos::kState},
-    {topics::kReference, MessageKind::kReferenceSample, qos::kState},
-    {topics::kControlState, MessageKind::kControlState, qos::kTelemetry},
-    {topics::kTask, MessageKind::kTask, qos::kCommand},
-    {topics::kTaskStatus, MessageKind::kTaskStatus, qos::kCommand},
-    {topics::kClock, MessageKind::kClock, qos::kCommand},
+inline constexpr std::array<TopicInfo, 10> kTopicTable{{
+    {topics::kWheelCmd, MessageKind::kWheelCommand, qos::kRadio, true},
+    {topics::kEncoders, MessageKind::kEncoderSample, qos::kRadio, true},
+    {topics::kGroundTruth, MessageKind::kGroundTruth, qos::kTelemetry, true},
+    {topics::kPose, MessageKind::kPose, qos::kState, true},
+    {topics::kReference, MessageKind::kReferenceSample, qos::kState, true},
+    {topics::kControlState, MessageKind::kControlState, qos::kTelemetry, true},
+    {topics::kTask, MessageKind::kTask, qos::kCommand, false},
+    {topics::kTaskStatus, MessageKind::kTaskStatus, qos::kCommand, false},
+    {topics::kClock, MessageKind::kClock, qos::kCommand, true},
+    {topics::kRobotStatus, MessageKind::kRobotStatus, qos::kState, false},
 }};
 
 /// True for 1..kRobotNameMax characters of [A-Za-z0-9_], starting with a letter.

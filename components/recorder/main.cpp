@@ -18,7 +18,10 @@
 // (or --match-timeout-s passed) and --settle-s more has passed (so that the writers have matched
 // the readers too), so that a robot waiting for its clock readers starts only when the recorder
 // gets the other processes' samples from the first period on. Every per-period topic is then
-// reliable keep-all (Context::qos): the recording has every sample.
+// reliable keep-all (Context::qos): the recording has every sample. robot_status is not waited
+// for (a robot that does not publish it must not hold the start back by --match-timeout-s; it is
+// transient local, so a reader matched late still gets the newest) and plays no part in the end
+// of the drain: it is not per period.
 
 #include <fnmatch.h>
 #include <spdlog/spdlog.h>
@@ -80,6 +83,7 @@ class TopicRecorder {
 
   std::string name;  ///< robot/suffix
   std::size_t id = 0;
+  bool waited_for = true;  ///< lockstep: its writer is waited for before the clock readers
 
  protected:
   std::atomic<std::int64_t> last_sample_ns_{0};  ///< steady clock
@@ -137,12 +141,15 @@ std::unique_ptr<TopicRecorder> make_recorder(bus::Participant& p, telemetry::Rec
   });
 }
 
-/// The reader QoS that matches a topic's writers and loses nothing: in lockstep the topic's own
-/// (reliable keep-all `lockstep`, `command` for task and task_status). In real time `command`
-/// (transient local: a late recorder still gets the tasks) for task, task_status and clock, the
-/// best-effort `radio` for wheel_cmd and encoders, and `telemetry` (reliable, deep) for the rest,
-/// also for the keep-last-1 `state` topics.
+/// The reader QoS that matches a topic's writers and loses nothing. The topics that are not per
+/// period (task, task_status, robot_status), in both modes: `command` (reliable, keep last 64,
+/// transient local: a late recorder still gets the tasks and the newest robot status; it matches
+/// robot_status's keep-last-1 `state` writers, which differ from it in depth only). The per-period
+/// topics: in lockstep the topic's own (reliable keep-all `lockstep`); in real time `command` for
+/// clock, the best-effort `radio` for wheel_cmd and encoders, and `telemetry` (reliable, deep) for
+/// the rest, also for the keep-last-1 `state` topics.
 std::string_view reader_qos(const bus::TopicInfo& info, const wmr::component::Context& ctx) {
+  if (!info.per_period) return bus::qos::kCommand;
   if (ctx.options.mode == wmr::component::Mode::kLockstep) return ctx.qos(info.suffix);
   if (info.profile == bus::qos::kCommand || info.profile == bus::qos::kRadio) return info.profile;
   return bus::qos::kTelemetry;
@@ -275,6 +282,7 @@ int record(wmr::component::Context& ctx, const Options& o) {
         if (!chosen(o.topics, robot, info.suffix)) continue;
         recs.push_back(
             make_recorder(*ctx.participant, out, robot, info, reader_qos(info, ctx), end));
+        recs.back()->waited_for = info.kind != bus::MessageKind::kRobotStatus;
       }
     }
   };
@@ -285,7 +293,7 @@ int record(wmr::component::Context& ctx, const Options& o) {
     for (;;) {
       std::string missing;
       for (const auto& r : recs) {
-        if (r->matched() < 1) missing += (missing.empty() ? "" : ", ") + r->name;
+        if (r->waited_for && r->matched() < 1) missing += (missing.empty() ? "" : ", ") + r->name;
       }
       if (missing.empty()) break;
       if (SteadyClock::now() >= deadline || wmr::component::stop_requested()) {

@@ -102,9 +102,8 @@ std::string Context::topic(std::string_view suffix) const {
 std::string_view Context::qos(std::string_view suffix) const {
   for (const auto& info : bus::kTopicTable) {
     if (info.suffix != suffix) continue;
-    const bool per_period =
-        info.kind != bus::MessageKind::kTask && info.kind != bus::MessageKind::kTaskStatus;
-    return options.mode == Mode::kLockstep && per_period ? bus::qos::kLockstep : info.profile;
+    // task, task_status and robot_status are not per period: they keep their profile.
+    return options.mode == Mode::kLockstep && info.per_period ? bus::qos::kLockstep : info.profile;
   }
   throw std::invalid_argument("no topic '" + std::string(suffix) + "' in the topic table");
 }

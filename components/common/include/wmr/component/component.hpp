@@ -72,8 +72,9 @@ struct Context {
   /// The QoS profile of topic `suffix` in this mode, for its writers and readers alike. Real
   /// time: the topic table's (`radio`, `state`, `telemetry`, `command`). Lockstep: `lockstep`
   /// (reliable, keep all, transient local) for every per-period topic, so that no consumer, the
-  /// recorder included, ever loses a sample (a slow one slows the run instead); `command` for task
-  /// and task_status. @throws std::invalid_argument for an unknown suffix.
+  /// recorder included, ever loses a sample (a slow one slows the run instead); the table's for the
+  /// topics that are not per period (TopicInfo::per_period): `command` for task and task_status,
+  /// `state` for robot_status. @throws std::invalid_argument for an unknown suffix.
   [[nodiscard]] std::string_view qos(std::string_view suffix) const;
   /// qos(wheel_cmd) = qos(encoders): `lockstep` in lockstep, `radio` in real time.
   [[nodiscard]] std::string_view link_qos() const;

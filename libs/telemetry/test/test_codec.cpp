@@ -1,7 +1,10 @@
 // A message as a row and back, for every topic type.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "wmr/telemetry/codec.hpp"
 
@@ -86,6 +89,78 @@ TEST(Codec, EveryTopicTypeRoundTrips) {
   w.stamp_ns = -5;
   w.omega_right = 20.0;
   EXPECT_EQ(decode<bus::WheelCommand>(encode(w)), w);
+}
+
+bus::RobotStatus sample_status() {
+  bus::RobotStatus s;
+  s.robot = "mario";
+  s.seq = 4'000'000'001u;
+  s.stamp_ns = 1'700'000'000'123'456'789;
+  s.period = 123'456;
+  s.driver = "serial";
+  s.device = "/dev/ttyUSB0";
+  s.link_state = bus::kLinkDown;
+  s.link_reason = "/dev/ttyUSB0: no encoder frame for 0.5 s, \"unplugged\"?";
+  s.accepted = 5'000'000'000ULL;  // above 2^32
+  s.non_finite = 101;
+  s.out_of_range = 102;
+  s.out_of_sequence = 103;
+  s.stale = 104;
+  s.watchdog_stops = 105;
+  s.frames_rx = 106;
+  s.frames_tx = 107;
+  s.bytes_rx = 108;
+  s.bytes_tx = 109;
+  s.crc_errors = 110;
+  s.bad_frames = 111;
+  s.resyncs = 112;
+  s.seq_gaps = 113;
+  s.duplicates = 114;
+  s.frames_lost = 115;
+  s.superseded = 116;
+  s.link_downs = 117;
+  s.reconnects = 0xF000'0000'0000'0012ULL;  // above 2^63: SQLite's INTEGER is signed
+  return s;
+}
+
+TEST(Codec, RobotStatusColumnsAreTheIdlFields) {
+  const std::vector<std::string> idl = {"robot",        "seq",
+                                        "stamp_ns",     "period",
+                                        "driver",       "device",
+                                        "link_state",   "link_reason",
+                                        "accepted",     "non_finite",
+                                        "out_of_range", "out_of_sequence",
+                                        "stale",        "watchdog_stops",
+                                        "frames_rx",    "frames_tx",
+                                        "bytes_rx",     "bytes_tx",
+                                        "crc_errors",   "bad_frames",
+                                        "resyncs",      "seq_gaps",
+                                        "duplicates",   "frames_lost",
+                                        "superseded",   "link_downs",
+                                        "reconnects"};
+  const auto cols = columns<bus::RobotStatus>();
+  std::vector<std::string> names;
+  for (const auto& c : cols) names.push_back(c.name);
+  EXPECT_EQ(names, idl);
+  for (const auto& c : cols) {
+    const bool text =
+        c.name == "robot" || c.name == "driver" || c.name == "device" || c.name == "link_reason";
+    EXPECT_EQ(c.type, text ? ColumnType::kText : ColumnType::kInteger) << c.name;
+  }
+}
+
+TEST(Codec, RobotStatusRoundTripsEveryField) {
+  const bus::RobotStatus s = sample_status();
+  const auto row = encode(s);
+  ASSERT_EQ(row.size(), columns<bus::RobotStatus>().size());
+  // Every field has its own value: a swapped or dropped column would be seen.
+  for (std::size_t i = 0; i < row.size(); ++i) {
+    for (std::size_t j = i + 1; j < row.size(); ++j) EXPECT_NE(row[i], row[j]) << i << " " << j;
+  }
+  EXPECT_EQ(std::get<std::int64_t>(row[1]), 4'000'000'001);
+  const auto back = decode<bus::RobotStatus>(row);
+  EXPECT_EQ(bus::differences(s, back), std::vector<std::string>{});
+  EXPECT_EQ(back.reconnects, 0xF000'0000'0000'0012ULL);
 }
 
 TEST(Codec, NullReadsBackAsNan) {

@@ -233,5 +233,47 @@ TEST_F(RecordingTest, ExportsCsvPerTopic) {
   EXPECT_THROW(export_csv(Recording::open(file), dir_ / "csv2", {"mario/wheels"}), RecordingError);
 }
 
+TEST_F(RecordingTest, RobotStatusRoundTripsThroughTheFileAndExports) {
+  const fs::path file = dir_ / "s.db";
+  bus::RobotStatus s;
+  s.robot = "mario";
+  s.driver = "emulator";
+  s.frames_rx = 6'000'000'000ULL;           // above 2^32
+  s.link_downs = 0x8000'0000'0000'0001ULL;  // above 2^63: a negative INTEGER in SQLite
+  {
+    RecordingWriter w(file, {});
+    const auto id = w.add_topic(topic_spec<bus::RobotStatus>("mario", "robot_status", "command"));
+    for (std::uint32_t k = 0; k < 3; ++k) {
+      s.seq = k;
+      s.period = 20 * k;
+      s.link_state = k == 1 ? bus::kLinkDown : bus::kLinkUp;
+      s.link_reason = k == 1 ? "/dev/ttyUSB0: gone" : "";
+      w.append_message(id, 10 + k, s);
+    }
+  }
+  const auto rec = Recording::open(file);
+  const auto& t = rec.topic("mario", "robot_status");
+  EXPECT_EQ(t.type, "wmr::msg::RobotStatus");
+  EXPECT_EQ(t.samples, 3u);
+  EXPECT_EQ(t.seq_gaps, 0u);
+  const auto got = rec.read<bus::RobotStatus>("mario", "robot_status");
+  ASSERT_EQ(got.size(), 3u);
+  EXPECT_EQ(got[1].msg.link_state, bus::kLinkDown);
+  EXPECT_EQ(got[1].msg.link_reason, "/dev/ttyUSB0: gone");
+  EXPECT_EQ(got[2].msg.seq, 2u);
+  EXPECT_EQ(got[2].msg.frames_rx, 6'000'000'000ULL);
+  EXPECT_EQ(got[2].msg.link_downs, 0x8000'0000'0000'0001ULL);
+  export_csv(rec, dir_ / "csv");
+  std::ifstream f(dir_ / "csv" / "mario" / "robot_status.csv");
+  std::string header;
+  std::getline(f, header);
+  EXPECT_EQ(header.rfind("recv_ns,robot,seq,stamp_ns,period,driver,device,link_state,link_reason,"
+                         "accepted,",
+                         0),
+            0u)
+      << header;
+  EXPECT_TRUE(header.ends_with(",superseded,link_downs,reconnects")) << header;
+}
+
 }  // namespace
 }  // namespace wmr::telemetry

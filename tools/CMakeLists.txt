@@ -51,6 +51,7 @@ if(WMR_BUILD_TESTS)
                grep -qx 'mario/ground_truth 2513' $d/out
                grep -qx 'mario/reference 2513' $d/out
                grep -qx 'mario/task 2' $d/out
+               grep -qx 'mario/robot_status 126' $d/out
                /usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/plot/make_fixture_recording.py' $d/eight_offset_dfl.csv --law dfl --out $d/bad.db --no-format >/dev/null
                ! '$<TARGET_FILE:wmr-recording-check>' $d/bad.db 2>/dev/null")
     set_tests_properties(plot_fixture_is_a_recording PROPERTIES LABELS "tools;plot" TIMEOUT 60)

@@ -9,7 +9,8 @@ trace CSV of `wmr sim ... --out DIR`, for testing the readers (wmr plot, wmr rep
 
 Every topic table of the IDL is created with its recv_ns column and its fields in IDL order;
 ground_truth, pose, clock and control_state get one row per period, reference one per track
-period, task one per step plus the final idle, task_status running + succeeded per step.
+period, task one per step plus the final idle, task_status running + succeeded per step,
+robot_status one per second of periods (the emulator, link up; accepted = frames = measured periods).
 A step is a track step when its reference moves (v_ref != 0), else a posture step whose goal is
 the trace's x_ref, y_ref, theta_ref. wheel_cmd and encoders stay empty (not in a trace).
 """
@@ -65,7 +66,17 @@ TOPICS = {  # topic: (type, qos, [(field, SQL type)])
     "wheel_cmd": ("wmr::msg::WheelCommand", "lockstep",
                   [("robot", "TEXT"), ("seq", "INTEGER"), ("stamp_ns", "INTEGER"),
                    ("omega_right", "REAL"), ("omega_left", "REAL")]),
+    "robot_status": ("wmr::msg::RobotStatus", "command",
+                     [("robot", "TEXT"), ("seq", "INTEGER"), ("stamp_ns", "INTEGER"),
+                      ("period", "INTEGER"), ("driver", "TEXT"), ("device", "TEXT"),
+                      ("link_state", "INTEGER"), ("link_reason", "TEXT")]
+                     + [(c, "INTEGER") for c in (
+                         "accepted", "non_finite", "out_of_range", "out_of_sequence", "stale",
+                         "watchdog_stops", "frames_rx", "frames_tx", "bytes_rx", "bytes_tx",
+                         "crc_errors", "bad_frames", "resyncs", "seq_gaps", "duplicates",
+                         "frames_lost", "superseded", "link_downs", "reconnects")]),
 }
+ROBOT_STATUS_COUNTERS = 19
 START_NS = 1_800_000_000_000_000_000
 TASK_ID = 4242
 
@@ -109,11 +120,19 @@ def main():
         if abs(num(r, "v_ref")) > 0 or abs(num(r, "omega_ref")) > 0:
             st["track"] = True
     data = {t: [] for t in TOPICS}
+    status_every = max(1, round(1.0 / ts))  # periods per robot status (about once a second)
+    measured = 0
     for r in rows:
         k = round(num(r, "t") / ts)
         s = int(float(r["step"]))
         stamp = round(k * ts * 1e9)
         data["clock"].append((ns(k), k, stamp, k, int(float(r["measured"]))))
+        measured += int(float(r["measured"]))
+        if k % status_every == 0:
+            counters = [0] * ROBOT_STATUS_COUNTERS
+            counters[0] = counters[6] = counters[7] = measured  # accepted, frames_rx, frames_tx
+            data["robot_status"].append((ns(k), robot, len(data["robot_status"]), stamp, k,
+                                         "emulator", "", 0, "", *counters))
         data["ground_truth"].append((ns(k), robot, k, stamp, num(r, "x"), num(r, "y"),
                                      num(r, "theta"), 0.0, 0.0))
         data["pose"].append((ns(k), robot, k, stamp, num(r, "x_est"), num(r, "y_est"),

@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
     check<bus::TaskStatus>(rec, robot, "task_status");
     check<bus::WheelCommand>(rec, robot, "wheel_cmd");
     check<bus::EncoderSample>(rec, robot, "encoders");
+    check<bus::RobotStatus>(rec, robot, "robot_status");
   } catch (const std::exception& e) {
     std::cerr << "wmr-recording-check: " << e.what() << "\n";
     return 2;

@@ -20,8 +20,8 @@
 // gets the other processes' samples from the first period on. Every per-period topic is then
 // reliable keep-all (Context::qos): the recording has every sample. robot_status is not waited
 // for (a robot that does not publish it must not hold the start back by --match-timeout-s; it is
-// transient local, so a reader matched late still gets the newest) and plays no part in the end
-// of the drain: it is not per period.
+// transient local, so a reader matched late still gets the newest), and its samples do not keep
+// the drain going: it is not per period.
 
 #include <fnmatch.h>
 #include <spdlog/spdlog.h>
@@ -83,7 +83,9 @@ class TopicRecorder {
 
   std::string name;  ///< robot/suffix
   std::size_t id = 0;
-  bool waited_for = true;  ///< lockstep: its writer is waited for before the clock readers
+  /// robot_status: its writer is not waited for before the lockstep clock readers, and its
+  /// samples do not keep the drain going (it is not per period and may never come).
+  bool is_status = false;
 
  protected:
   std::atomic<std::int64_t> last_sample_ns_{0};  ///< steady clock
@@ -282,7 +284,7 @@ int record(wmr::component::Context& ctx, const Options& o) {
         if (!chosen(o.topics, robot, info.suffix)) continue;
         recs.push_back(
             make_recorder(*ctx.participant, out, robot, info, reader_qos(info, ctx), end));
-        recs.back()->waited_for = info.kind != bus::MessageKind::kRobotStatus;
+        recs.back()->is_status = info.kind == bus::MessageKind::kRobotStatus;
       }
     }
   };
@@ -293,7 +295,7 @@ int record(wmr::component::Context& ctx, const Options& o) {
     for (;;) {
       std::string missing;
       for (const auto& r : recs) {
-        if (r->waited_for && r->matched() < 1) missing += (missing.empty() ? "" : ", ") + r->name;
+        if (!r->is_status && r->matched() < 1) missing += (missing.empty() ? "" : ", ") + r->name;
       }
       if (missing.empty()) break;
       if (SteadyClock::now() >= deadline || wmr::component::stop_requested()) {
@@ -325,7 +327,9 @@ int record(wmr::component::Context& ctx, const Options& o) {
     // statuses travel on their own topic and may come after the idle task).
     if (fin >= 0 && end.truth_seq.load() >= fin && end.end_status.load() >= fin) break;
     std::int64_t newest = drain_start;
-    for (const auto& r : recs) newest = std::max(newest, r->last_sample_ns());
+    for (const auto& r : recs) {
+      if (!r->is_status) newest = std::max(newest, r->last_sample_ns());
+    }
     if (now - newest >= 200'000'000 || now - drain_start >= 1'000'000'000) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }

@@ -145,6 +145,41 @@ task::PlanStep to_plan_step(const bus::Task& m) {
   return s;
 }
 
+bus::RobotStatus to_status(std::string_view robot, std::uint32_t seq, std::uint32_t period,
+                           std::int64_t stamp_ns, std::string_view driver, std::string_view device,
+                           const robot::GuardCounters& guard, const robot::LinkStatus& link) {
+  bus::RobotStatus m;
+  m.robot.assign_truncated(robot);
+  m.seq = seq;
+  m.stamp_ns = stamp_ns;
+  m.period = period;
+  m.driver.assign_truncated(driver);
+  m.device.assign_truncated(device);
+  m.link_state = link.state == robot::LinkState::kUp ? bus::kLinkUp : bus::kLinkDown;
+  m.link_reason.assign_truncated(link.reason);
+  m.accepted = guard.accepted;
+  m.non_finite = guard.non_finite;
+  m.out_of_range = guard.out_of_range;
+  m.out_of_sequence = guard.out_of_sequence;
+  m.stale = guard.stale;
+  m.watchdog_stops = guard.watchdog_stops;
+  const robot::LinkCounters& c = link.counters;
+  m.frames_rx = c.frames_rx;
+  m.frames_tx = c.frames_tx;
+  m.bytes_rx = c.bytes_rx;
+  m.bytes_tx = c.bytes_tx;
+  m.crc_errors = c.crc_errors;
+  m.bad_frames = c.bad_frames;
+  m.resyncs = c.resyncs;
+  m.seq_gaps = c.seq_gaps;
+  m.duplicates = c.duplicates;
+  m.frames_lost = c.frames_lost;
+  m.superseded = c.superseded;
+  m.link_downs = c.link_downs;
+  m.reconnects = c.reconnects;
+  return m;
+}
+
 bus::EncoderSample to_message(const robot::EncoderSample& sample, std::string_view robot) {
   bus::EncoderSample m;
   m.robot.assign_truncated(robot);

@@ -193,6 +193,34 @@ TEST(ComponentConvert, PoseReferenceWheelsAndControlState) {
   EXPECT_EQ(period_stamp_ns(2000, 0.05), 100'000'000'000LL);
 }
 
+TEST(ComponentConvert, RobotStatusCarriesEveryGuardAndLinkCounter) {
+  robot::GuardCounters g{1, 2, 3, 4, 5, 6};
+  robot::LinkStatus l;
+  l.state = robot::LinkState::kDown;
+  l.reason = "device /dev/ttyUSB0: hung up (EIO)" + std::string(200, '!');
+  l.counters = {11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23};
+  const bus::RobotStatus m =
+      to_status("mario", 7, 40, 2'000'000'000, "serial", "/dev/ttyUSB0", g, l);
+  EXPECT_EQ(m.robot.view(), "mario");
+  EXPECT_EQ(m.seq, 7u);
+  EXPECT_EQ(m.period, 40u);
+  EXPECT_EQ(m.stamp_ns, 2'000'000'000);
+  EXPECT_EQ(m.driver.view(), "serial");
+  EXPECT_EQ(m.device.view(), "/dev/ttyUSB0");
+  EXPECT_EQ(m.link_state, bus::kLinkDown);
+  EXPECT_EQ(m.link_reason.view().substr(0, 34), "device /dev/ttyUSB0: hung up (EIO)");
+  EXPECT_EQ(m.link_reason.view().size(), bus::kLinkReasonMax) << "cut, not refused";
+  const std::uint64_t guard[] = {m.accepted,        m.non_finite, m.out_of_range,
+                                 m.out_of_sequence, m.stale,      m.watchdog_stops};
+  for (std::uint64_t i = 0; i < 6; ++i) EXPECT_EQ(guard[i], i + 1);
+  const std::uint64_t link[] = {
+      m.frames_rx, m.frames_tx,  m.bytes_rx,    m.bytes_tx,   m.crc_errors, m.bad_frames, m.resyncs,
+      m.seq_gaps,  m.duplicates, m.frames_lost, m.superseded, m.link_downs, m.reconnects};
+  for (std::uint64_t i = 0; i < 13; ++i) EXPECT_EQ(link[i], 11 + i);
+  l.state = robot::LinkState::kUp;
+  EXPECT_EQ(to_status("mario", 0, 0, 0, "emulator", "", g, l).link_state, bus::kLinkUp);
+}
+
 TEST(ComponentOptions, ParsePose) {
   EXPECT_EQ(parse_pose("-1,-1,0"), (Pose2{-1.0, -1.0, 0.0}));
   EXPECT_EQ(parse_pose("0.2,-0.3,1.0471975511965976"), (Pose2{0.2, -0.3, 1.0471975511965976}));

@@ -10,6 +10,8 @@
 #include "wmr/control/controller.hpp"
 #include "wmr/kinematics/types.hpp"
 #include "wmr/robot/encoder_sample.hpp"
+#include "wmr/robot/robot_core.hpp"
+#include "wmr/robot/wheel_driver.hpp"
 #include "wmr/task/plan.hpp"
 #include "wmr/trajectory/reference.hpp"
 
@@ -55,6 +57,12 @@ Twist2 velocity_of(const bus::Pose& message);
 /// The emulator's true pose and twist as a ground-truth message.
 bus::GroundTruth to_ground_truth(std::string_view robot, std::uint32_t seq, std::int64_t stamp_ns,
                                  const Pose2& pose, const Twist2& twist);
+
+/// The robot's status: the guard's counters and the driver's link (a reason longer than the
+/// message's 128 characters is cut; so is a device path beyond 64).
+bus::RobotStatus to_status(std::string_view robot, std::uint32_t seq, std::uint32_t period,
+                           std::int64_t stamp_ns, std::string_view driver, std::string_view device,
+                           const robot::GuardCounters& guard, const robot::LinkStatus& link);
 
 /// A reference sample as a message and back (every double kept).
 bus::ReferenceSample to_message(const ReferenceSample& reference, std::string_view robot,

@@ -14,6 +14,7 @@
 /// and the link is up again at the next good frame (the first report after an outage counts
 /// from itself: no increments across the gap). Never throws after construction.
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -29,8 +30,8 @@ struct SerialDriverConfig {
   std::string device;  ///< e.g. /dev/ttyUSB0, a pty slave, or a symlink to one
   int baud = 4800;     ///< a standard rate (serial::standard_bauds())
   bool reconnect = false;
-  double backoff_initial_s = 0.1;  ///< first wait before reopening a lost device
-  double backoff_max_s = 2.0;      ///< the wait doubles up to this
+  double backoff_initial_s = 0.1;   ///< first wait before reopening a lost device
+  double backoff_max_s = 2.0;       ///< the wait doubles up to this
   double silence_timeout_s = 0.25;  ///< link down when no good frame arrived for this long
   /// The boards' units: command_level() for the 8-bit commands, ticks_per_rev for the increments,
   /// inner_period_s (T_c) for the cycle byte.
@@ -59,22 +60,38 @@ class SerialDriver final : public robot::WheelDriver {
 
  private:
   void try_open(double t_s);
+  /// Closes the device (unsent output discarded), goes down and schedules the reopen.
   void lose(const std::string& why, double t_s);
+  /// Goes down (counting an up → down transition); the next good frame is a new baseline.
+  void go_down(const std::string& why);
+  void close_fd() noexcept;
   void pump(double t_s);
+  void read_input(double t_s);
+  void supervise(double t_s);
+  void on_event(const link::DecodeEvent& e, double t_s);
   void on_frame(const link::EncoderFrame& f, double t_s);
-  void flush_output();
+  /// Discards the queued frames not yet started (superseded); keeps a partly written one.
+  void supersede_unsent();
+  void flush_output(double t_s);
+  void consume_output(std::size_t n);
 
   SerialDriverConfig config_;
+  double rad_per_tick_ = 0.0;
   int fd_ = -1;
   robot::LinkStatus status_;
   link::FrameDecoder decoder_;
-  link::DecoderStats counted_;  ///< decoder stats already added to the counters
-  std::vector<std::uint8_t> out_;
+  std::vector<std::uint8_t> out_;        ///< bytes not yet handed to the kernel
+  std::vector<std::size_t> out_frames_;  ///< bytes of each frame in out_, oldest first
+  bool out_started_ = false;             ///< the first frame in out_ is partly written
   std::uint8_t command_seq_ = 0;
-  std::optional<link::EncoderFrame> last_frame_;  ///< the previous good report
-  std::optional<robot::DriverReport> pending_;    ///< the newest report not yet read
-  double board_time_s_ = 0.0;                     ///< unwrapped from the cycle byte
-  double last_rx_s_ = 0.0;                        ///< time of the newest good frame
+  std::optional<link::EncoderFrame> last_frame_;  ///< the previous accepted frame
+  bool outage_ = false;  ///< the link went down since last_frame_: the next frame is a baseline
+  std::optional<robot::DriverReport> pending_;  ///< the newest report not yet read
+  std::int64_t pending_ticks_right_ = 0;        ///< ticks since the report read() last returned
+  std::int64_t pending_ticks_left_ = 0;
+  std::uint32_t reports_ = 0;  ///< frames accepted (EncoderSample::seq)
+  double board_time_s_ = 0.0;  ///< unwrapped from the cycle byte
+  double last_rx_s_ = 0.0;     ///< time of the newest good frame (or of the open)
   double next_open_s_ = 0.0;
   double backoff_s_ = 0.0;
   bool ever_opened_ = false;

@@ -6,9 +6,11 @@
 #include <poll.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
@@ -84,6 +86,7 @@ class Board {
 
   [[nodiscard]] const std::string& path() const { return pty_.slave_path; }
   [[nodiscard]] int master_fd() const { return pty_.master_fd; }
+  [[nodiscard]] int slave_fd() const { return pty_.slave_fd; }
   /// The slave kept open by open_pty(): closed once the driver has its own.
   void release_slave() {
     if (pty_.slave_fd >= 0) ::close(pty_.slave_fd);
@@ -524,50 +527,62 @@ TEST_F(SerialDriverTest, CommandArrivesAsAValidFrameWithTheLevels) {
   EXPECT_EQ(counters().superseded, 0U);
 }
 
-TEST_F(SerialDriverTest, CommandsAreNeverQueuedBehindEachOther) {
+TEST(SerialDriverCommands, AreNeverQueuedBehindEachOtherAndNeverCutShort) {
+  Board board;
+  SerialDriver d(config_for(board.path()), 0.0);
   // The board does not read: the kernel's buffer fills, then every new command replaces the
-  // unsent one.
+  // unsent one. Three stray bytes after each command (another writer on the slave) make the
+  // kernel's buffer end inside a frame, so that the driver has to finish a partly written one.
+  const int stray_fd = board.slave_fd();
+  ASSERT_EQ(::fcntl(stray_fd, F_SETFL, ::fcntl(stray_fd, F_GETFL) | O_NONBLOCK), 0);
+  const std::array<std::uint8_t, 3> zeros{};
+  std::size_t strays = 0;
   std::uint64_t writes = 0;
-  while (counters().superseded < 5 && writes < 200000) {
-    driver_->write({1.0, 1.0}, 0.0);
+  while (d.status().counters.superseded < 5 && writes < 200000) {
+    d.write({1.0, 1.0}, 0.0);
     ++writes;
+    if (d.status().counters.bytes_tx % 8 != 0) continue;  // not into a frame
+    const ssize_t n = ::write(stray_fd, zeros.data(), zeros.size());
+    if (n > 0) strays += static_cast<std::size_t>(n);
   }
-  ASSERT_EQ(counters().superseded, 5U);
-  const std::uint64_t in_driver = writes - counters().frames_tx - counters().superseded;
-  EXPECT_GE(in_driver, 1U);  // the newest, unsent
-  EXPECT_LE(in_driver, 2U);  // and at most a partly written older one
-  EXPECT_EQ(counters().bytes_tx % 8 == 0 ? 1U : 2U, in_driver);
+  board.release_slave();
+  auto c = d.status().counters;
+  ASSERT_EQ(c.superseded, 5U);
+  const std::uint64_t in_driver = writes - c.frames_tx - c.superseded;
+  const bool partly_written = c.bytes_tx % 8 != 0;
+  EXPECT_EQ(in_driver, partly_written ? 2U : 1U);  // the newest, and a partly written older one
+  if (!partly_written) std::printf("note: the kernel took whole frames only\n");
 
-  // The board drains the line; the driver sends what it holds; nothing garbled, seq increasing,
-  // the newest command last.
+  // The board drains the line; the driver sends what it holds: nothing garbled or cut, seq
+  // increasing, the newest command last.
   std::size_t received_bytes = 0;
-  std::vector<DecodeEvent> events;
   const auto deadline = Clock::now() + std::chrono::milliseconds(kTimeoutMs);
-  while (received_bytes < counters().bytes_tx ||
-         counters().frames_tx + counters().superseded < writes) {
+  while (received_bytes < d.status().counters.bytes_tx + strays ||
+         d.status().counters.frames_tx + d.status().counters.superseded < writes) {
     ASSERT_LT(Clock::now(), deadline);
-    pollfd p{board_.master_fd(), POLLIN, 0};
+    pollfd p{board.master_fd(), POLLIN, 0};
     (void)::poll(&p, 1, 20);
-    received_bytes += board_.read_available();
-    driver_->finish_period(0.05);
+    received_bytes += board.read_available();
+    d.finish_period(0.05);
   }
-  const auto got = board_.receive(0, 0);
-  EXPECT_EQ(board_.decoder_stats().rejected, 0U);
-  EXPECT_EQ(board_.decoder_stats().bytes_skipped, 0U);
-  ASSERT_EQ(got.size(), counters().frames_tx);
+  c = d.status().counters;
+  const auto got = board.receive(0, 0);
+  EXPECT_EQ(board.decoder_stats().rejected, 0U);
+  EXPECT_EQ(board.decoder_stats().bytes_skipped, strays);
+  ASSERT_EQ(got.size(), c.frames_tx);
   ASSERT_EQ(got.front().command.seq, 0U);
   std::uint64_t skipped = 0;  // the superseded commands' seq numbers
   for (std::size_t i = 1; i < got.size(); ++i) {
-    const std::uint8_t d = link::seq_distance(got[i - 1].command.seq, got[i].command.seq);
-    ASSERT_GE(d, 1U) << i;
-    ASSERT_LE(d, 128U) << i;
-    skipped += d - 1U;
+    const std::uint8_t dist = link::seq_distance(got[i - 1].command.seq, got[i].command.seq);
+    ASSERT_GE(dist, 1U) << i;
+    ASSERT_LE(dist, 128U) << i;
+    skipped += dist - 1U;
   }
-  EXPECT_EQ(skipped, counters().superseded);
+  EXPECT_EQ(skipped, c.superseded);
   EXPECT_EQ(got.back().command.seq, static_cast<std::uint8_t>(writes - 1));
-  EXPECT_EQ(received_bytes, counters().bytes_tx);
-  EXPECT_EQ(counters().frames_tx + counters().superseded, writes);
-  EXPECT_EQ(driver_->status().state, LinkState::kUp);
+  EXPECT_EQ(received_bytes, c.bytes_tx + strays);
+  EXPECT_EQ(c.frames_tx + c.superseded, writes);
+  EXPECT_EQ(d.status().state, LinkState::kUp);
 }
 
 // --- link supervision ----------------------------------------------------------------------
@@ -595,6 +610,33 @@ TEST_F(SerialDriverTest, HangUpTakesTheLinkDownWithinOnePump) {
   EXPECT_EQ(driver_->wait_fd(), -1);
   EXPECT_EQ(driver_->status().counters.link_downs, 1U);
   EXPECT_EQ(driver_->status().counters.reconnects, 0U);
+}
+
+TEST_F(SerialDriverTest, WriteToAHungUpDeviceTakesTheLinkDown) {
+  const int fd = driver_->wait_fd();
+  board_.hang_up();
+  wait_for_event(fd);
+  driver_->write({1.0, 1.0}, 0.05);  // before any pump noticed: the write fails (EIO)
+  const auto s = driver_->status();
+  EXPECT_EQ(s.state, LinkState::kDown);
+  EXPECT_EQ(s.reason,
+            "device " + board_.path() + ": hung up (EIO): the board or adapter is unplugged");
+  EXPECT_EQ(s.counters.frames_tx, 0U);
+  EXPECT_EQ(s.counters.link_downs, 1U);
+  EXPECT_EQ(driver_->wait_fd(), -1);
+}
+
+TEST_F(SerialDriverTest, HangUpWhileSilentIsNotASecondLinkDown) {
+  driver_->finish_period(0.3);
+  ASSERT_EQ(driver_->status().state, LinkState::kDown);
+  const int fd = driver_->wait_fd();
+  board_.hang_up();
+  wait_for_event(fd);
+  driver_->finish_period(0.35);
+  const auto s = driver_->status();
+  EXPECT_EQ(s.counters.link_downs, 1U);
+  EXPECT_NE(s.reason.find("hung up"), std::string::npos) << s.reason;
+  EXPECT_EQ(driver_->wait_fd(), -1);
 }
 
 TEST_F(SerialDriverTest, SilenceTakesTheLinkDownAndTheNextFrameIsANewBaseline) {

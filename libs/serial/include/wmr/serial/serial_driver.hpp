@@ -13,6 +13,14 @@
 /// why, naming the device. With `reconnect`, a lost device is reopened with exponential backoff
 /// and the link is up again at the next good frame (the first report after an outage counts
 /// from itself: no increments across the gap). Never throws after construction.
+///
+/// Details: a report's increments cover every frame accepted since the report read() last
+/// returned (summed frame by frame, so several frames between reads lose no motion);
+/// EncoderSample::seq numbers the accepted frames from 0. A report still unread when the link
+/// goes down is dropped. The first frame after an outage is accepted whatever its seq (no gaps
+/// counted across it). Counters: frames_rx counts accepted frames (not the refused duplicates);
+/// reconnects counts reopenings of a device that had been open (not the first open of one that
+/// was missing at start); superseded also counts commands dropped while the link is down.
 
 #include <cstddef>
 #include <cstdint>

@@ -105,7 +105,7 @@ TEST(Pty, PairCarriesEveryByteValueBothWaysUnchanged) {
   ASSERT_GE(g.p.master_fd, 0);
   ASSERT_GE(g.p.slave_fd, 0);
   EXPECT_EQ(g.p.slave_path.rfind("/dev/pts/", 0), 0U) << g.p.slave_path;
-  EXPECT_NE(::fcntl(g.p.master_fd, F_GETFL) & O_NONBLOCK, 0);
+  ASSERT_NE(::fcntl(g.p.master_fd, F_GETFL) & O_NONBLOCK, 0);  // or the reads below block
 
   // Raw: no echo, no CR/LF translation, no flow-control or signal characters.
   Bytes all(256);
@@ -129,7 +129,7 @@ TEST(OpenTty, OpensAPtySlaveNonBlockingAndRaw) {
   PtyGuard g{open_pty(9600)};
   const int fd = open_tty(g.p.slave_path, 4800);
   ASSERT_GE(fd, 0);
-  EXPECT_NE(::fcntl(fd, F_GETFL) & O_NONBLOCK, 0);
+  ASSERT_NE(::fcntl(fd, F_GETFL) & O_NONBLOCK, 0);
   EXPECT_NE(::fcntl(fd, F_GETFD) & FD_CLOEXEC, 0);
   std::array<std::uint8_t, 8> buf{};
   const ssize_t n = ::read(fd, buf.data(), buf.size());  // nothing there: returns at once

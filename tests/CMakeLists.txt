@@ -6,7 +6,7 @@
 # 133 free for hand runs), libs/bus 1..109); each test removes the Fast DDS
 # /dev/shm files its processes would leave (failing if there were any).
 set(WMR_SYSTEM_TARGETS wmr-sim wmr-run wmr-launch wmr-robot wmr-odometry wmr-planner wmr-controller
-                       wmr-supervisor wmr-recorder wmr-recording wmr-replay)
+                       wmr-supervisor wmr-recorder wmr-recording wmr-replay wmr-board)
 foreach(t IN LISTS WMR_SYSTEM_TARGETS)
   if(NOT TARGET ${t})
     message(STATUS "tests/: ${t} is not built here; no system tests")
@@ -53,6 +53,17 @@ wmr_run_equals_sim(run_equals_sim.mixed.eight_offset.supermario 90 0 ${WMR_TASKS
                    supermario --backend fastdds --backend-of robot=cyclonedds)
 wmr_run_equals_sim(run_equals_sim.mixed.demo.ideal 90 0 ${WMR_TASKS}/demo.yaml ideal
                    --backend fastdds --backend-of robot=cyclonedds)
+
+# Through the byte stream: the robot process drives wmr-board --lockstep over a pty with the serial
+# driver (docs/DRIVERS.md). The 8-bit frames quantise as the supermario boards do, so the numbers
+# are the in-process simulator's, bit for bit, on either vendor.
+wmr_run_equals_sim(run_equals_sim.serial.parallel_parking_dfl.supermario 90 0
+                   ${WMR_TASKS}/parallel_parking_dfl.yaml supermario --driver serial)
+wmr_run_equals_sim(run_equals_sim.serial.eight_offset.supermario 90 0
+                   ${WMR_TASKS}/eight_offset.yaml supermario --driver serial)
+wmr_run_equals_sim(run_equals_sim.serial.cyclonedds.forward_parking_polar.supermario 90 0
+                   ${WMR_TASKS}/forward_parking_polar.yaml supermario --driver serial
+                   --backend cyclonedds)
 
 # The radio losing 10 % of the frames both ways (supermario): the same numbers, but frames_lost
 # counts the uplink's only (the downlink's are not on the bus).

@@ -1,6 +1,7 @@
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(wmr-robot main.cpp robot_app.cpp)
-target_link_libraries(wmr-robot PRIVATE wmr_component nlohmann_json::nlohmann_json wmr_warnings)
+target_link_libraries(wmr-robot PRIVATE wmr_component wmr_serial nlohmann_json::nlohmann_json
+                                        wmr_warnings)
 
 if(WMR_BUILD_TESTS)
   # A misbehaving controller against the real robot process (test/robot_refusals.sh). Domains

@@ -8,10 +8,24 @@ int main(int argc, char** argv) {
   return wmr::component::run_main(
       "robot", argc, argv,
       [&](CLI::App& app) {
-        app.add_option("--driver", o.driver, "emulator (serial: not in this build)")
+        app.add_option("--driver", o.driver,
+                       "emulator (the SuperMARIO model behind the radio model) or serial (the "
+                       "wheel boards on --device: docs/DRIVERS.md)")
             ->capture_default_str()
             ->check(CLI::Validator([](std::string& d) { return wmr::robot_app::check_driver(d); },
                                    "DRIVER"));
+        app.add_option(
+            "--device", o.device,
+            "serial: the tty of the boards' radio modem (/dev/ttyUSB0, a wmr-board pty)");
+        app.add_option("--baud", o.baud, "serial: bit/s, a standard rate")
+            ->capture_default_str()
+            ->check(CLI::PositiveNumber);
+        app.add_flag("--reconnect", o.reconnect,
+                     "serial: reopen a lost device with backoff and resume when the boards answer");
+        app.add_option("--silence-timeout", o.silence_timeout_s,
+                       "serial: s without a valid frame before the link is down")
+            ->capture_default_str()
+            ->check(CLI::PositiveNumber);
         wmr::component::add_initial_pose_option(app, o.initial_pose);
         app.add_option("--wait-for", o.wait_clock_readers,
                        "lockstep: clock readers to match before period 0 (controller, planner, "

@@ -1,5 +1,6 @@
 #include "robot_app.hpp"
 
+#include <poll.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 #include "wmr/bus/bus.hpp"
 #include "wmr/component/convert.hpp"
 #include "wmr/robot/robot_core.hpp"
+#include "wmr/serial/serial_driver.hpp"
 
 namespace wmr::robot_app {
 
@@ -51,30 +53,96 @@ double to_us(steady_clock::duration d) {
   return std::chrono::duration<double, std::micro>(d).count();
 }
 
+/// The monotonic clock in seconds: the time base of a hardware driver.
+double mono_s() {
+  return std::chrono::duration<double>(steady_clock::now().time_since_epoch()).count();
+}
+
+/// Waits until `fd` is readable or `until` (fd < 0: sleeps until then).
+void wait_readable(int fd, steady_clock::time_point until) {
+  const auto now = steady_clock::now();
+  if (now >= until) return;
+  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(until - now).count() + 1;
+  if (fd < 0) {
+    std::this_thread::sleep_until(until);
+    return;
+  }
+  pollfd p{fd, POLLIN, 0};
+  (void)::poll(&p, 1, static_cast<int>(std::min<long long>(ms, 1000)));
+}
+
+std::unique_ptr<robot::WheelDriver> make_driver(Context& ctx, const RobotOptions& o) {
+  if (o.driver == "emulator") return nullptr;
+  serial::SerialDriverConfig c;
+  c.device = o.device;
+  c.baud = o.baud;
+  c.reconnect = o.reconnect;
+  c.silence_timeout_s = o.silence_timeout_s;
+  c.board = ctx.run_config.robot;
+  auto d = std::make_unique<serial::SerialDriver>(c, mono_s());
+  const robot::LinkStatus st = d->status();
+  if (st.state == robot::LinkState::kDown) {
+    ctx.log->warn("serial: link down at start: {} (retrying: --reconnect)", st.reason);
+  } else {
+    ctx.log->info("serial: {} open at {} bit/s", o.device, o.baud);
+  }
+  return d;
+}
+
+robot::RobotCore make_core(Context& ctx, const RobotOptions& o, std::uint32_t first_period) {
+  const robot::RobotCoreConfig config = sim::robot_config(ctx.run_config);
+  if (auto d = make_driver(ctx, o)) return robot::RobotCore(std::move(d), config, first_period);
+  return robot::RobotCore(config, o.initial_pose, first_period);
+}
+
 class RobotApp {
  public:
   RobotApp(Context& ctx, const RobotOptions& o, std::uint32_t first_period)
       : ctx_(ctx),
         options_(o),
-        core_(sim::robot_config(ctx.run_config), o.initial_pose, first_period),
+        core_(make_core(ctx, o, first_period)),
+        hardware_(core_.driver().emulator() == nullptr),
         clock_(*ctx.participant, ctx.topic(bus::topics::kClock), ctx.qos(bus::topics::kClock)),
         encoders_(*ctx.participant, ctx.topic(bus::topics::kEncoders), ctx.link_qos()),
         truth_(*ctx.participant, ctx.topic(bus::topics::kGroundTruth),
                ctx.qos(bus::topics::kGroundTruth)),
         wheel_cmd_(*ctx.participant, ctx.topic(bus::topics::kWheelCmd), ctx.link_qos()),
-        task_(*ctx.participant, ctx.topic(bus::topics::kTask), bus::qos::kCommand) {}
+        task_(*ctx.participant, ctx.topic(bus::topics::kTask), bus::qos::kCommand),
+        status_(*ctx.participant, ctx.topic(bus::topics::kRobotStatus),
+                ctx.qos(bus::topics::kRobotStatus)),
+        status_every_(std::max<std::uint32_t>(
+            1, static_cast<std::uint32_t>(std::lround(1.0 / core_.config().period_s)))) {}
 
   int run() {
     const int rc = ctx_.options.mode == component::Mode::kLockstep ? lockstep() : realtime();
+    if (hardware_) {
+      // Leave the wheels stopped: the boards hold the last command until their watchdog runs out.
+      core_.driver().write({}, mono_s());
+      core_.driver().finish_period(mono_s());
+    }
+    // The final counters (a late reader gets them: the profile is transient local).
+    publish_status(core_.period(),
+                   component::period_stamp_ns(core_.period(), core_.config().period_s),
+                   core_.driver().status());
     const robot::GuardCounters& c = core_.counters();
+    const robot::LinkStatus link = core_.driver().status();
+    const robot::LinkCounters& l = link.counters;
     ctx_.log->info(
         "{} periods; commands accepted {}, refused: non-finite {}, out of range {}, out of "
         "sequence {}, stale {}; watchdog stops {}; radio frames lost {}",
         core_.period(), c.accepted, c.non_finite, c.out_of_range, c.out_of_sequence, c.stale,
         c.watchdog_stops, core_.frames_lost());
-    const Pose2& p = core_.emulator().true_pose();
-    ctx_.log->info("true pose at the start of period {}: {:.17g} {:.17g} {:.17g}", core_.period(),
-                   p.x, p.y, p.theta);
+    ctx_.log->info(
+        "link ({}): {}; frames rx {} tx {}, bytes rx {} tx {}, CRC errors {}, bad frames {}, "
+        "resync bytes {}, seq gaps {}, duplicates {}, superseded {}, link downs {}, reconnects {}",
+        core_.driver().name(), robot::to_string(link.state), l.frames_rx, l.frames_tx, l.bytes_rx,
+        l.bytes_tx, l.crc_errors, l.bad_frames, l.resyncs, l.seq_gaps, l.duplicates, l.superseded,
+        l.link_downs, l.reconnects);
+    if (const robot::Emulator* e = core_.driver().emulator()) {
+      const Pose2& p = e->true_pose();
+      ctx_.log->info("true pose at the start of period {}: {:.17g} {:.17g} {:.17g}", core_.period(),
+                     p.x, p.y, p.theta);
+    }
     if (!options_.report_file.empty()) write_report(rc);
     return rc;
   }
@@ -125,10 +193,47 @@ class RobotApp {
       sensed_wall_ = std::chrono::system_clock::now();
       ctx_.write(encoders_, e);
     }
-    ctx_.write(truth_, component::to_ground_truth(ctx_.options.robot, r.period, stamp,
-                                                  core_.emulator().true_pose(),
-                                                  core_.emulator().true_twist()));
+    if (const robot::Emulator* emu = core_.driver().emulator()) {
+      ctx_.write(truth_, component::to_ground_truth(ctx_.options.robot, r.period, stamp,
+                                                    emu->true_pose(), emu->true_twist()));
+    }
     ctx_.write(clock_, c);
+    watch_link(r.period, stamp);
+  }
+
+  /// robot_status about once a second and at every change of the link's state, which is also
+  /// logged (the reason names the device).
+  void watch_link(std::uint32_t k, std::int64_t stamp) {
+    const robot::LinkStatus st = core_.driver().status();
+    const bool changed = st.state != link_state_ || st.reason != link_reason_;
+    if (changed) {
+      if (st.state == robot::LinkState::kDown) {
+        ctx_.log->error("link down: {}", st.reason);
+      } else {
+        ctx_.log->info("link up ({}): reports arrive again", core_.driver().name());
+      }
+      link_state_ = st.state;
+      link_reason_ = st.reason;
+    }
+    if (changed || k == core_.first_period() || (k - core_.first_period()) % status_every_ == 0) {
+      publish_status(k, stamp, st);
+    }
+  }
+
+  void publish_status(std::uint32_t k, std::int64_t stamp, const robot::LinkStatus& st) {
+    ctx_.write(status_,
+               component::to_status(ctx_.options.robot, status_seq_++, k, stamp,
+                                    core_.driver().name(), options_.device, core_.counters(), st));
+  }
+
+  /// A hardware driver: the next report from the boards, waiting at most until `until`.
+  bool wait_for_report(steady_clock::time_point until) {
+    robot::WheelDriver& d = core_.driver();
+    while (!d.poll_input(mono_s())) {
+      if (component::stop_requested() || steady_clock::now() >= until) return false;
+      wait_readable(d.wait_fd(), std::min(until, steady_clock::now() + kPoll));
+    }
+    return true;
   }
 
   int lockstep() {
@@ -140,7 +245,22 @@ class RobotApp {
       const std::uint32_t k = core_.period();
       if (component::stop_requested() || end_reached(k)) break;
       if (options_.max_periods != 0 && k >= options_.max_periods) break;
-      const robot::RobotCore::Report r = core_.begin_period();
+      if (hardware_) {
+        // Serial lockstep (wmr-board --lockstep is clocked by the command frames): the board's
+        // report of this period comes after the previous period's frame.
+        const double timeout = options_.command_timeout_s > 0.0 ? options_.command_timeout_s : 1e9;
+        if (!wait_for_report(steady_clock::now() +
+                             std::chrono::duration_cast<steady_clock::duration>(
+                                 std::chrono::duration<double>(timeout)))) {
+          if (component::stop_requested()) return 0;
+          ctx_.log->error("no report from the board on {} in {} s (link {}: {})", options_.device,
+                          timeout, robot::to_string(core_.driver().status().state),
+                          core_.driver().status().reason);
+          return 1;
+        }
+      }
+      const robot::RobotCore::Report r =
+          hardware_ ? core_.begin_period(mono_s()) : core_.begin_period();
       publish_period(r);
       if (r.delivered_at_s) {
         // Wait for wheel_cmd{k}; older ones (should not happen) are dropped.
@@ -163,9 +283,14 @@ class RobotApp {
           }
           wheel_cmd_.wait(kPoll);
         }
-        core_.receive_command(k, component::wheels_of(cmd), *r.delivered_at_s);
+        core_.receive_command(k, component::wheels_of(cmd),
+                              hardware_ ? mono_s() : *r.delivered_at_s);
       }
-      core_.end_period();
+      if (hardware_) {
+        core_.end_period(mono_s());
+      } else {
+        core_.end_period();
+      }
     }
     return 0;
   }
@@ -184,17 +309,25 @@ class RobotApp {
           k - *served_from_ >= options_.max_served_periods) {
         break;
       }
-      const robot::RobotCore::Report r = core_.begin_period();
+      if (hardware_) {
+        // Hardware-timed: the period begins when the boards' report arrives (they latch on their
+        // own clock); without one by half a period late, it begins unmeasured.
+        const bool got = wait_for_report(next + period / 2);
+        next = steady_clock::now();
+        if (!got && component::stop_requested()) break;
+      }
+      const robot::RobotCore::Report r =
+          hardware_ ? core_.begin_period(mono_s()) : core_.begin_period();
       publish_period(r);
       // Every command that arrives within half a period goes to the core (the guard judges each
-      // when it is applied); the wait ends as soon as the answer to this report is in.
+      // as it comes); the wait ends as soon as the answer to this report is in.
       const double sent_at = r.delivered_at_s.value_or(core_.time_s());
       const auto answer_by = next + period / 2;
       bool answered = false;
       while (!answered) {
         bus::SampleInfo info;
         while (wheel_cmd_.take(cmd, &info)) {
-          core_.receive_command(cmd.seq, component::wheels_of(cmd), sent_at);
+          core_.receive_command(cmd.seq, component::wheels_of(cmd), hardware_ ? mono_s() : sent_at);
           if (cmd.seq == k && r.delivered_at_s && !answered) {
             answered = true;
             latency_us_.push_back(to_us(steady_clock::now() - sensed_at_));
@@ -219,12 +352,17 @@ class RobotApp {
         ++unanswered_;
         if (served_from_) ++unanswered_served_;
       }
-      core_.end_period();
+      if (hardware_) {
+        core_.end_period(mono_s());
+      } else {
+        core_.end_period();
+      }
       if (!served_from_ && core_.counters().accepted > 0) {
         served_from_ = k;
         ctx_.log->info("period {}: first command accepted (served)", k);
       }
       next += period;
+      if (hardware_) continue;  // the next report sets the pace
       if (steady_clock::now() > next) {
         ++overruns_;
         next = steady_clock::now();
@@ -239,7 +377,6 @@ class RobotApp {
 
   void write_report(int rc) {
     const robot::GuardCounters& c = core_.counters();
-    const Pose2& p = core_.emulator().true_pose();
     nlohmann::json j;
     j["robot"] = ctx_.options.robot;
     j["mode"] = component::to_string(ctx_.options.mode);
@@ -254,7 +391,28 @@ class RobotApp {
                      {"stale", c.stale},
                      {"watchdog_stops", c.watchdog_stops}};
     j["radio_frames_lost"] = core_.frames_lost();
-    j["true_pose"] = {{"x", p.x}, {"y", p.y}, {"theta", p.theta}};
+    j["driver"] = core_.driver().name();
+    const robot::LinkStatus link = core_.driver().status();
+    const robot::LinkCounters& l = link.counters;
+    j["link"] = {{"state", robot::to_string(link.state)},
+                 {"reason", link.reason},
+                 {"frames_rx", l.frames_rx},
+                 {"frames_tx", l.frames_tx},
+                 {"bytes_rx", l.bytes_rx},
+                 {"bytes_tx", l.bytes_tx},
+                 {"crc_errors", l.crc_errors},
+                 {"bad_frames", l.bad_frames},
+                 {"resyncs", l.resyncs},
+                 {"seq_gaps", l.seq_gaps},
+                 {"duplicates", l.duplicates},
+                 {"frames_lost", l.frames_lost},
+                 {"superseded", l.superseded},
+                 {"link_downs", l.link_downs},
+                 {"reconnects", l.reconnects}};
+    if (const robot::Emulator* e = core_.driver().emulator()) {
+      const Pose2& p = e->true_pose();
+      j["true_pose"] = {{"x", p.x}, {"y", p.y}, {"theta", p.theta}};
+    }
     if (ctx_.options.mode == component::Mode::kRealtime) {
       j["period_s"] = core_.config().period_s;
       j["overruns"] = overruns_;
@@ -274,11 +432,17 @@ class RobotApp {
   Context& ctx_;
   RobotOptions options_;
   robot::RobotCore core_;
+  bool hardware_ = false;  ///< the driver is real (serial): its clock is the monotonic one
+  robot::LinkState link_state_ = robot::LinkState::kUp;
+  std::string link_reason_;
   bus::Writer<bus::Clock> clock_;
   bus::Writer<bus::EncoderSample> encoders_;
   bus::Writer<bus::GroundTruth> truth_;
   bus::Reader<bus::WheelCommand> wheel_cmd_;
   bus::Reader<bus::Task> task_;
+  bus::Writer<bus::RobotStatus> status_;
+  std::uint32_t status_every_ = 20;  ///< periods between two statuses (about 1 s)
+  std::uint32_t status_seq_ = 0;
   std::optional<std::uint32_t> idle_from_;
   steady_clock::time_point sensed_at_{};  ///< when the newest encoders{k} was written
   std::vector<double> latency_us_;        ///< real time: encoders{k} → wheel_cmd{k} applied
@@ -315,15 +479,19 @@ std::uint32_t resume_period(Context& ctx, const RobotOptions& o) {
 }  // namespace
 
 std::string check_driver(const std::string& driver) {
-  if (driver == "emulator") return {};
-  if (driver == "serial")
-    return "serial: not implemented in this build; available drivers: emulator";
-  return "'" + driver + "': unknown; available drivers: emulator";
+  if (driver == "emulator" || driver == "serial") return {};
+  return "'" + driver + "': unknown; expected emulator or serial";
 }
 
 int run(Context& ctx, const RobotOptions& options) {
   if (const std::string why = check_driver(options.driver); !why.empty()) {
     throw std::invalid_argument("--driver " + why);
+  }
+  if (options.driver == "serial" && options.device.empty()) {
+    throw std::invalid_argument("--driver serial: needs --device PATH (e.g. /dev/ttyUSB0)");
+  }
+  if (options.driver != "serial" && !options.device.empty()) {
+    throw std::invalid_argument("--device " + options.device + ": only with --driver serial");
   }
   if (options.resume && ctx.options.mode != component::Mode::kRealtime) {
     throw std::invalid_argument("--resume: only in --mode realtime (lockstep starts at period 0)");

@@ -1,13 +1,16 @@
 #pragma once
-/// @file wmr-robot: the robot side of the loop (robot::RobotCore: emulator + radio model + command
-/// guard + watchdog) on the bus.
+/// @file wmr-robot: the robot side of the loop (robot::RobotCore: the command guard and watchdog in
+/// front of a wheel driver — the emulator behind its radio model, or the serial driver to real
+/// boards: docs/DRIVERS.md) on the bus.
 ///
 /// @system
 ///   in:  <robot>/wheel_cmd  (WheelCommand; QoS `lockstep` in lockstep, `radio` in real time)
 ///        <robot>/task       (Task, QoS `command`: only to see the idle task that ends the run)
 ///   out: <robot>/clock        (Clock, QoS `command`: the time source in lockstep)
 ///        <robot>/encoders     (EncoderSample; QoS `lockstep` / `radio`)
-///        <robot>/ground_truth (GroundTruth, QoS `telemetry`)
+///        <robot>/ground_truth (GroundTruth, QoS `telemetry`; the emulator only)
+///        <robot>/robot_status (RobotStatus, QoS `state`: the guard's and the link's counters,
+///                              "link down" and why; about once a second and at each change)
 /// @endsystem
 ///
 /// Lockstep (docs/COMPONENTS.md): for k = 0, 1, …: begin_period(); publish clock{k, measured},
@@ -30,7 +33,11 @@
 namespace wmr::robot_app {
 
 struct RobotOptions {
-  std::string driver = "emulator";  ///< emulator (serial: not in this build)
+  std::string driver = "emulator";  ///< emulator, or serial (the boards on --device)
+  std::string device;               ///< serial: the tty (e.g. /dev/ttyUSB0, a wmr-board pty)
+  int baud = 4800;                  ///< serial: a standard rate
+  bool reconnect = false;           ///< serial: reopen a lost device with backoff
+  double silence_timeout_s = 0.25;  ///< serial: link down after this long without a frame
   Pose2 initial_pose;
   int wait_clock_readers = 3;     ///< lockstep: clock readers matched before period 0
   int wait_encoder_readers = 1;   ///< lockstep: encoder readers matched before period 0

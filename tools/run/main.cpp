@@ -3,10 +3,13 @@
 // `wmr sim --task FILE` reports its in-process run (same table, same JSON).
 //
 //   wmr-run TASK_FILE [--backend fastdds|cyclonedds] [--backend-of NAME=BACKEND]...
-//           [--mode lockstep|realtime] [--profile ideal|supermario] [--seed N] [--set key=value]...
+//           [--mode lockstep|realtime] [--driver emulator|serial]
+//           [--profile ideal|supermario] [--seed N] [--set key=value]...
 //           [--record FILE.db] [--json] [--domain N] [--robot NAME] [--quiet]
 //   wmr-run TASK_FILE --from-recording FILE.db [same options as the run]
 //
+// --driver serial: the robot process drives the wheel boards of `wmr-board` over a fresh pty
+// (docs/DRIVERS.md); the board's trace gives the truth columns (a real robot has no ground truth).
 // Domain: --domain, else $WMR_DOMAIN, else a free one (150..199, its ports unused, held by a lock
 // file in /tmp for the run). Component logs go to stderr, prefixed with their name (--quiet drops
 // them). Exit code: 0 every step succeeded, 1 a step failed, 2 bad input, 3 a component died,
@@ -20,6 +23,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <vector>
 
@@ -39,6 +44,7 @@ struct Options {
   std::string backend;
   std::vector<std::string> backend_of;
   std::string mode = "lockstep";
+  std::string driver = "emulator";
   std::string profile = "ideal";
   std::uint64_t seed = 1;
   std::vector<std::string> sets;
@@ -52,7 +58,8 @@ struct Options {
 };
 
 wmr::launch::Deployment make_deployment(const Options& o, const wmr::task::Plan& plan,
-                                        const fs::path& recording) {
+                                        const wmr::sim::RunConfig& config,
+                                        const fs::path& recording, const fs::path& run_dir) {
   const std::string pose = wmr::launch::shortest(plan.initial_pose.x) + "," +
                            wmr::launch::shortest(plan.initial_pose.y) + "," +
                            wmr::launch::shortest(plan.initial_pose.theta);
@@ -85,9 +92,44 @@ wmr::launch::Deployment make_deployment(const Options& o, const wmr::task::Plan&
   d.components.push_back(component("supervisor", {o.task_file}, /*exit_with=*/true));
   // The robot starts when its clock has 3 readers (controller, planner, recorder) and its
   // encoders 2 (odometry, recorder): a reader that matched late would miss period 0.
-  d.components.push_back(component("robot", {"--driver", "emulator", "--initial-pose", pose,
-                                             "--wait-for", "3", "--wait-for-encoders", "2"}));
+  std::vector<std::string> robot{"--initial-pose",      pose, "--wait-for", "3",
+                                 "--wait-for-encoders", "2"};
+  if (o.driver == "serial") {
+    // The wheel boards on a pty of their own; the robot reaches it through a link in the run's
+    // folder, reopening it until the board has made it (--reconnect).
+    const std::string tty = (run_dir / "board.tty").string();
+    wmr::launch::ComponentSpec b;
+    b.name = "board";
+    b.executable = "wmr-board";
+    b.args = {"--link",         tty,
+              "--profile",      o.profile,
+              "--seed",         std::to_string(o.seed),
+              "--initial-pose", pose,
+              "--period-s",     wmr::launch::shortest(config.period_s),
+              "--trace",        (run_dir / "board.jsonl").string()};
+    if (o.mode == "lockstep") b.args.push_back("--lockstep");
+    d.components.insert(d.components.begin(), b);
+    robot.insert(robot.begin(), {"--driver", "serial", "--device", tty, "--reconnect"});
+  } else {
+    robot.insert(robot.begin(), {"--driver", "emulator"});
+  }
+  d.components.push_back(component("robot", robot));
   return d;
+}
+
+/// The board's true pose at the start of each control period (wmr-board --trace, JSON Lines: the
+/// line of period k is written at its end), for the truth columns of a serial lockstep run, where
+/// the board's period k is the system's.
+std::map<std::uint64_t, wmr::Pose2> board_truth(const fs::path& trace, const wmr::Pose2& initial) {
+  std::map<std::uint64_t, wmr::Pose2> out{{0, initial}};
+  std::ifstream f(trace);
+  for (std::string line; std::getline(f, line);) {
+    const auto j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
+    if (!j.is_object() || !j.contains("period") || !j.contains("x")) continue;
+    out[j["period"].get<std::uint64_t>() + 1] = {j["x"].get<double>(), j["y"].get<double>(),
+                                                 j["theta"].get<double>()};
+  }
+  return out;
 }
 
 int run(Options& o) {
@@ -152,7 +194,7 @@ int run(Options& o) {
     if (!recording.parent_path().empty()) fs::create_directories(recording.parent_path());
   }
 
-  const auto d = make_deployment(o, plan, recording);
+  const auto d = make_deployment(o, plan, config, recording, rec_dir);
   {
     std::ofstream f(rec_dir / "deployment.yaml");
     f << "# generated by wmr run (domain " << *lo.domain << ")\n" << wmr::launch::to_yaml(d);
@@ -180,7 +222,19 @@ int run(Options& o) {
               << (rc == wmr::launch::kComponentDied ? " (a component died)" : "") << "\n";
     return rc;
   }
-  auto rebuilt = wmr::run::rebuild(recording, o.robot, plan, config, o.mode == "lockstep");
+  // A serial run has no ground truth on the bus: in lockstep the board's trace gives it period
+  // by period; in real time the board's periods are its own, and the estimate stands in.
+  std::map<std::uint64_t, wmr::Pose2> board;
+  wmr::run::TruthSource truth;
+  if (o.driver == "serial") {
+    if (o.mode == "lockstep") {
+      board = board_truth(rec_dir / "board.jsonl", plan.initial_pose);
+      truth.by_period = &board;
+    } else {
+      truth.estimate = true;
+    }
+  }
+  auto rebuilt = wmr::run::rebuild(recording, o.robot, plan, config, o.mode == "lockstep", truth);
   for (const auto& w : rebuilt.warnings) std::cerr << "wmr run: warning: " << w << "\n";
   const auto& r = rebuilt.result;
   std::cout << (o.json ? wmr::report::to_json(r).dump(2) + "\n" : wmr::report::table({r}));
@@ -206,6 +260,10 @@ int main(int argc, char** argv) {
                  "recorder, supervisor); repeatable");
   app.add_option("--mode", o.mode, "lockstep | realtime")
       ->check(CLI::IsMember({"lockstep", "realtime"}))
+      ->capture_default_str();
+  app.add_option("--driver", o.driver,
+                 "emulator | serial (the wheel boards of wmr-board over a pty: docs/DRIVERS.md)")
+      ->check(CLI::IsMember({"emulator", "serial"}))
       ->capture_default_str();
   app.add_option("--profile", o.profile, "robot profile: ideal | supermario")
       ->capture_default_str();

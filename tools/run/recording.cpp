@@ -39,14 +39,20 @@ std::map<std::uint64_t, T> by_seq(const std::vector<telemetry::Stamped<T>>& v) {
 }  // namespace
 
 Rebuilt rebuild(const fs::path& file, const std::string& robot, const task::Plan& plan,
-                const sim::RunConfig& config, bool strict) {
+                const sim::RunConfig& config, bool strict, TruthSource truth_source) {
   Rebuilt out;
   std::map<std::string, std::uint64_t> skipped;  // lenient: periods without a sample, by topic
   const double ts = config.period_s;
   const auto rec = telemetry::Recording::open(file);
   const auto tasks = rec.read<bus::Task>(robot, "task");
   const auto statuses = rec.read<bus::TaskStatus>(robot, "task_status");
-  const auto truth = by_seq(rec.read<bus::GroundTruth>(robot, "ground_truth"));
+  std::map<std::uint64_t, Pose2> truth;
+  if (truth_source.by_period != nullptr) {
+    truth = *truth_source.by_period;
+  } else if (!truth_source.estimate) {
+    for (const auto& [k, m] : by_seq(rec.read<bus::GroundTruth>(robot, "ground_truth")))
+      truth[k] = pose_of(m);
+  }
   const auto clock = by_seq(rec.read<bus::Clock>(robot, "clock"));
   const auto cs = by_seq(rec.read<bus::ControlState>(robot, "control_state"));
   std::map<std::uint64_t, Pose2> pose;
@@ -127,12 +133,14 @@ Rebuilt rebuild(const fs::path& file, const std::string& robot, const task::Plan
         }
         ++skipped[what];
       };
-      const auto tr = truth.find(k);
-      if (tr == truth.end()) {
-        missing("ground_truth");
-        continue;
+      if (!truth_source.estimate) {
+        const auto tr = truth.find(k);
+        if (tr == truth.end()) {
+          missing("ground_truth");
+          continue;
+        }
+        row.truth = tr->second;
       }
-      row.truth = pose_of(tr->second);
       const auto ck = clock.find(k);
       if (ck != clock.end()) {
         row.measured = ck->second.measured;
@@ -145,6 +153,7 @@ Rebuilt rebuild(const fs::path& file, const std::string& robot, const task::Plan
       if (!row.measured) ++unmeasured;
       if (row.measured && pose.count(k) == 0) missing("pose");
       row.estimate = pose_before(k, true);
+      if (truth_source.estimate) row.truth = row.estimate;
       const auto rf = ref.find({i, k});
       if (step.kind == task::StepKind::kTrack && rf == ref.end()) {
         missing("reference");
@@ -198,6 +207,11 @@ Rebuilt rebuild(const fs::path& file, const std::string& robot, const task::Plan
                                 ? " (left out of the trace)"
                             : what == "clock" ? " (measured = a pose exists)"
                                               : " (the previous sample is used)"));
+  }
+  if (truth_source.estimate) {
+    out.warnings.push_back(
+        "no ground truth (a real driver): the truth columns (path, final_true, odo_err) are the "
+        "odometry's estimate");
   }
   if (r.steps.empty()) throw std::runtime_error("recording: no step of the task started");
   r.metrics = sim::compute_metrics(plan, r.trace, ts);

@@ -12,6 +12,7 @@
 /// Periods after the last step's end are ignored (the robot may have begun one more).
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -33,8 +34,15 @@ struct Rebuilt {
 /// where the first periods may pass before every process listens and the recorder may lag) a
 /// period without its ground truth or reference is left out and a missing pose, clock or
 /// control_state is taken from the previous sample; `warnings` counts them.
+/// `truth`: where the truth columns come from when the robot had no emulator (a real driver
+/// publishes no ground_truth): `by_period` (wmr-board's trace of a lockstep run), or, with
+/// `estimate`, the odometry's pose (said in `warnings`). Default: the recorded ground_truth.
 /// @throws std::runtime_error when the recording, a topic or (strict) a sample is missing.
+struct TruthSource {
+  const std::map<std::uint64_t, Pose2>* by_period = nullptr;
+  bool estimate = false;
+};
 Rebuilt rebuild(const std::filesystem::path& file, const std::string& robot, const task::Plan& plan,
-                const sim::RunConfig& config, bool strict = true);
+                const sim::RunConfig& config, bool strict = true, TruthSource truth = {});
 
 }  // namespace wmr::run

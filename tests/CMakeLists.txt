@@ -1,7 +1,8 @@
 # Multi-process system tests (label "system"): the six processes of components/ launched by
 # wmr-run (tools/run) and wmr-launch (tools/launch), checked against the in-process simulator.
 # Scripts in system/; each test has its own DDS domain id: wmr-run picks a free one in 150..199,
-# wmr-bench-realtime in 140..149; fixed ones are 200..231 (components/lockstep_check has 120..129,
+# wmr-bench-realtime in 140..149; fixed ones are 200..231 (224-226: serial_realtime;
+# components/lockstep_check has 120..129,
 # components/robot 130..139 (130 refusals, 131 swap, 132 the bench_realtime smoke of tools/bench,
 # 133 free for hand runs), libs/bus 1..109); each test removes the Fast DDS
 # /dev/shm files its processes would leave (failing if there were any).
@@ -64,6 +65,23 @@ wmr_run_equals_sim(run_equals_sim.serial.eight_offset.supermario 90 0
 wmr_run_equals_sim(run_equals_sim.serial.cyclonedds.forward_parking_polar.supermario 90 0
                    ${WMR_TASKS}/forward_parking_polar.yaml supermario --driver serial
                    --backend cyclonedds)
+
+# The real driver in real time through wmr-board (domains 224-226): the parking tasks reach the
+# terminal bounds; 40 s of the eight tracks within 0.1 cm (mean) of the emulator driver; an
+# unplugged board stops its wheels within 3 periods, the link is reported down and comes back.
+foreach(c IN ITEMS parking eight unplug)
+  if(c STREQUAL "parking")
+    set(d 224)
+  elseif(c STREQUAL "eight")
+    set(d 225)
+  else()
+    set(d 226)
+  endif()
+  add_test(NAME system.serial_realtime.${c}
+           COMMAND ${WMR_SYS}/serial_realtime.sh ${WMR_BIN} ${d} ${WMR_TASKS} ${c}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(system.serial_realtime.${c} PROPERTIES LABELS "system" TIMEOUT 150)
+endforeach()
 
 # The radio losing 10 % of the frames both ways (supermario): the same numbers, but frames_lost
 # counts the uplink's only (the downlink's are not on the bus).

@@ -53,7 +53,7 @@ struct BoardOptions {
   /// board's model is the one the in-process emulator would run (robot.*, radio.*, period_s).
   std::vector<std::string> sets;
   Pose2 initial_pose;
-  double watchdog_s = 0.25;  ///< the board's watchdog (0: off)
+  double watchdog_s = 0.15;  ///< the board's watchdog, 3 periods (0: off)
   double period_s = 0.0;     ///< control period, a multiple of T_c (0: the run config's, 0.05 s)
   bool lockstep = false;
   std::string trace;          ///< JSON Lines file, one object per period ("" = none)

@@ -2,7 +2,7 @@
 // a tty (see board_app.hpp).
 //
 //   wmr-board [--link PATH | --device PATH] [--baud 4800] [--profile supermario|ideal] [--seed N]
-//             [--initial-pose X,Y,TH] [--watchdog-s 0.25] [--period-s 0.05] [--trace FILE]
+//             [--initial-pose X,Y,TH] [--watchdog-s 0.15] [--period-s 0.05] [--trace FILE]
 //             [--exit-after S] [--lockstep]
 //             [--fault-seed N] [--drop-bytes P] [--flip-bits P] [--noise-bursts R]
 //             [--dead-at T --dead-for D] [--reboot-at T] [--unplug-at T --unplug-for D]

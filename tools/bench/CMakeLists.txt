@@ -12,3 +12,17 @@ if(WMR_BUILD_TESTS)
                    $<TARGET_FILE:wmr-bench-realtime> 132)
   set_tests_properties(tools.bench_realtime_smoke PROPERTIES LABELS "tools;bench" TIMEOUT 60)
 endif()
+
+# wmr-bench-serial (tools/wmr bench serial): the serial driver against wmr-board through a pty,
+# latencies beside the radio model's prediction, link utilisation, CPU and RSS.
+add_executable(wmr-bench-serial serial.cpp)
+target_link_libraries(wmr-bench-serial PRIVATE wmr_launch wmr_serial CLI11::CLI11
+                                               nlohmann_json::nlohmann_json wmr_warnings)
+add_dependencies(wmr-bench-serial wmr-board)
+if(WMR_BUILD_TESTS)
+  # Smoke: 40 periods; every figure there and the model's prediction within 10 % (the measurement
+  # itself is the bench command).
+  add_test(NAME tools.bench_serial_smoke
+           COMMAND bash -c "set -eo pipefail; '$<TARGET_FILE:wmr-bench-serial>' --periods 40 --json | /usr/bin/python3 -c \"import json,sys; j=json.load(sys.stdin); ok=all(abs(j[k]['median_diff_percent'])<10 for k in ('report_to_server','command_to_applied')) and j['link']['driver_crc_errors']==0; print(json.dumps(j)); sys.exit(0 if ok else 1)\"")
+  set_tests_properties(tools.bench_serial_smoke PROPERTIES LABELS "tools;bench" TIMEOUT 60)
+endif()

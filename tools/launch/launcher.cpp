@@ -162,44 +162,6 @@ struct Child {
   double sys_s = 0.0;
 };
 
-/// VmHWM of /proc/PID/status in KiB (0: none, e.g. a zombie).
-long read_vm_hwm_kib(pid_t pid) {
-  std::FILE* f = std::fopen(("/proc/" + std::to_string(pid) + "/status").c_str(), "r");
-  if (f == nullptr) return 0;
-  char line[256];
-  long kib = 0;
-  while (std::fgets(line, sizeof line, f) != nullptr) {
-    if (std::sscanf(line, "VmHWM: %ld kB", &kib) == 1) break;
-  }
-  std::fclose(f);
-  return kib;
-}
-
-/// utime and stime (fields 14 and 15) of /proc/PID/stat, in s. False if unreadable.
-bool read_cpu_times(pid_t pid, double& user_s, double& sys_s) {
-  std::FILE* f = std::fopen(("/proc/" + std::to_string(pid) + "/stat").c_str(), "r");
-  if (f == nullptr) return false;
-  char buf[1024];
-  const std::size_t n = std::fread(buf, 1, sizeof buf - 1, f);
-  std::fclose(f);
-  buf[n] = '\0';
-  // The command name (field 2) is in parentheses and may contain spaces: parse after the last ')'.
-  const char* p = std::strrchr(buf, ')');
-  if (p == nullptr) return false;
-  unsigned long utime = 0;
-  unsigned long stime = 0;
-  // Fields 3..15 after ")": state ppid pgrp session tty tpgid flags minflt cminflt majflt cmajflt
-  // utime stime.
-  if (std::sscanf(p + 1, " %*c %*d %*d %*d %*d %*d %*u %*u %*u %*u %*u %lu %lu", &utime, &stime) !=
-      2) {
-    return false;
-  }
-  const double tick = static_cast<double>(::sysconf(_SC_CLK_TCK));
-  user_s = static_cast<double>(utime) / tick;
-  sys_s = static_cast<double>(stime) / tick;
-  return true;
-}
-
 void emit(const LaunchOptions& o, std::size_t width, const std::string& name,
           const std::string& line) {
   if (!o.echo && name != "launch") return;
@@ -521,6 +483,44 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
   ::close(wake[0]);
   ::close(wake[1]);
   return result;
+}
+
+/// VmHWM of /proc/PID/status in KiB (0: none, e.g. a zombie).
+long read_vm_hwm_kib(pid_t pid) {
+  std::FILE* f = std::fopen(("/proc/" + std::to_string(pid) + "/status").c_str(), "r");
+  if (f == nullptr) return 0;
+  char line[256];
+  long kib = 0;
+  while (std::fgets(line, sizeof line, f) != nullptr) {
+    if (std::sscanf(line, "VmHWM: %ld kB", &kib) == 1) break;
+  }
+  std::fclose(f);
+  return kib;
+}
+
+/// utime and stime (fields 14 and 15) of /proc/PID/stat, in s. False if unreadable.
+bool read_cpu_times(pid_t pid, double& user_s, double& sys_s) {
+  std::FILE* f = std::fopen(("/proc/" + std::to_string(pid) + "/stat").c_str(), "r");
+  if (f == nullptr) return false;
+  char buf[1024];
+  const std::size_t n = std::fread(buf, 1, sizeof buf - 1, f);
+  std::fclose(f);
+  buf[n] = '\0';
+  // The command name (field 2) is in parentheses and may contain spaces: parse after the last ')'.
+  const char* p = std::strrchr(buf, ')');
+  if (p == nullptr) return false;
+  unsigned long utime = 0;
+  unsigned long stime = 0;
+  // Fields 3..15 after ")": state ppid pgrp session tty tpgid flags minflt cminflt majflt cmajflt
+  // utime stime.
+  if (std::sscanf(p + 1, " %*c %*d %*d %*d %*d %*d %*u %*u %*u %*u %*u %lu %lu", &utime, &stime) !=
+      2) {
+    return false;
+  }
+  const double tick = static_cast<double>(::sysconf(_SC_CLK_TCK));
+  user_s = static_cast<double>(utime) / tick;
+  sys_s = static_cast<double>(stime) / tick;
+  return true;
 }
 
 }  // namespace wmr::launch

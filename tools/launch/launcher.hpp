@@ -8,6 +8,8 @@
 /// A component that exits with 0 before the end is reported and not waited for.
 /// Fast DDS shared-memory files that a killed component left in /dev/shm are removed.
 
+#include <sys/types.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -64,5 +66,10 @@ std::string find_executable(const ComponentSpec& component, const std::filesyste
 
 /// The folder of the running executable (/proc/self/exe).
 std::filesystem::path self_dir();
+
+/// VmHWM (peak resident set) of /proc/PID/status in KiB (0: none, e.g. a zombie).
+long read_vm_hwm_kib(pid_t pid);
+/// utime and stime of /proc/PID/stat, in s. False if unreadable.
+bool read_cpu_times(pid_t pid, double& user_s, double& sys_s);
 
 }  // namespace wmr::launch

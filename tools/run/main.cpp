@@ -45,6 +45,7 @@ struct Options {
   std::vector<std::string> backend_of;
   std::string mode = "lockstep";
   std::string driver = "emulator";
+  std::vector<std::string> board_args;  ///< --board-arg: more options of wmr-board (faults)
   std::string profile = "ideal";
   std::uint64_t seed = 1;
   std::vector<std::string> sets;
@@ -108,6 +109,11 @@ wmr::launch::Deployment make_deployment(const Options& o, const wmr::task::Plan&
               "--period-s",     wmr::launch::shortest(config.period_s),
               "--trace",        (run_dir / "board.jsonl").string()};
     if (o.mode == "lockstep") b.args.push_back("--lockstep");
+    for (const auto& s : o.sets) {
+      b.args.push_back("--set");
+      b.args.push_back(s);
+    }
+    b.args.insert(b.args.end(), o.board_args.begin(), o.board_args.end());
     d.components.insert(d.components.begin(), b);
     robot.insert(robot.begin(), {"--driver", "serial", "--device", tty, "--reconnect"});
   } else {
@@ -141,6 +147,11 @@ int run(Options& o) {
     config = wmr::config::build_run_config(o.profile, o.seed, o.sets);
   } catch (const std::exception& e) {
     std::cerr << "wmr run: " << e.what() << "\n";
+    return 2;
+  }
+  if (!o.board_args.empty() && o.driver != "serial") {
+    std::cerr << "wmr run: --board-arg " << o.board_args.front()
+              << ": only with --driver serial (it is an option of wmr-board)\n";
     return 2;
   }
   wmr::launch::LaunchOptions lo;
@@ -208,6 +219,12 @@ int run(Options& o) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   const int rc = wmr::launch::run_deployment(d, lo);
+  if (o.driver == "serial" && !o.record.empty()) {
+    // The board's trace (its true pose, frames and timings) beside the kept recording.
+    std::error_code ec;
+    fs::copy_file(rec_dir / "board.jsonl", fs::path(recording).replace_extension(".board.jsonl"),
+                  fs::copy_options::overwrite_existing, ec);
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (log != nullptr) std::fclose(log);
   if (rc != 0 && rc != 1) {
@@ -265,6 +282,9 @@ int main(int argc, char** argv) {
                  "emulator | serial (the wheel boards of wmr-board over a pty: docs/DRIVERS.md)")
       ->check(CLI::IsMember({"emulator", "serial"}))
       ->capture_default_str();
+  app.add_option("--board-arg", o.board_args,
+                 "--driver serial: one more option of wmr-board, e.g. --board-arg=--unplug-at=3 "
+                 "(repeatable; faults in real time only)");
   app.add_option("--profile", o.profile, "robot profile: ideal | supermario")
       ->capture_default_str();
   app.add_option("--seed", o.seed, "seed of the emulator and the radio")->capture_default_str();

@@ -58,7 +58,7 @@ struct RobotCoreConfig {
   std::size_t encoder_frame_bytes = 10;
   std::size_t command_frame_bytes = 8;
   /// The emulated boards' own watchdog (robot::WheelBoardConfig::watchdog_s), s.
-  double board_watchdog_s = 0.25;
+  double board_watchdog_s = 0.15;
   CommandGuardConfig guard;
   /// @throws std::invalid_argument naming the bad value.
   void validate() const;

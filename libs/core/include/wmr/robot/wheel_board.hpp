@@ -17,7 +17,7 @@ namespace wmr::robot {
 struct WheelBoardConfig {
   EmulatorConfig emulator;
   /// The board stops its wheels when the last valid command is this old (0: no watchdog), s.
-  double watchdog_s = 0.25;
+  double watchdog_s = 0.15;
   /// @throws std::invalid_argument naming the bad value.
   void validate() const;
 };

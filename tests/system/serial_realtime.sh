@@ -1,0 +1,119 @@
+#!/usr/bin/env bash
+# The real driver in real time: the robot process drives wmr-board over a pty at 4800 bit/s
+# (docs/DRIVERS.md), supermario profile, on DDS domain DOMAIN (fixed; no other test uses it).
+#   serial_realtime.sh BIN_DIR DOMAIN TASKS_DIR CASE
+# CASE parking:  forward_parking_polar and parallel_parking_dfl reach the terminal bounds.
+# CASE eight:    40 s of the eight through the serial driver and through the emulator driver, one
+#                after the other: from 5 s on (the first periods of a real-time run depend on when
+#                discovery completes), mean ‖e_p‖ within 0.1 cm and max within 0.3 cm.
+# CASE unplug:   forward parking with dfl_posture; the board closes its end at 3 s and comes back on a new pty 1 s later: its own
+#                watchdog stops the wheels within 3 periods, robot_status and the log say
+#                "link down" naming the device, the driver reopens the link and the task still
+#                reaches its goal.
+set -uo pipefail
+source "$(dirname "$0")/common.sh"
+BIN="$1" DOMAIN="$2" TASKS="$3" CASE="$4"
+WORK="$(mktemp -d /tmp/wmr-systest-XXXXXX)"
+trap 'rm -rf "$WORK"' EXIT
+PY=/usr/bin/python3
+
+run() {  # run NAME TASK [wmr-run options...]: JSON in $WORK/NAME.json, log in $WORK/NAME.err
+  local name="$1" task="$2"
+  shift 2
+  "$BIN/wmr-run" "$task" --mode realtime --profile supermario --domain "$DOMAIN" --json \
+    --record "$WORK/$name.db" "$@" > "$WORK/$name.json" 2> "$WORK/$name.err"
+  local rc=$?
+  tail -n 1 "$WORK/$name.err"
+  if [[ $rc -ne 0 ]]; then
+    tail -n 60 "$WORK/$name.err" >&2
+    fail "$name: wmr-run exited with $rc"
+  fi
+}
+
+case "$CASE" in
+  parking)
+    for t in forward_parking_polar parallel_parking_dfl; do
+      run "$t" "$TASKS/$t.yaml" --driver serial
+      $PY - "$WORK/$t.json" <<'PY' || fail "$t through the serial driver did not park"
+import json, sys
+r = json.load(open(sys.argv[1]))
+ends = [s["ended_by"] for s in r["steps"]]
+print("steps", ends, "settle", r["settle_s"], "final error", r["final_error"])
+if not (r["ok"] and ends[-1] == "terminal_bounds"):
+    sys.exit("expected every step to succeed, the last within the terminal bounds")
+e = r["final_error"]
+if not (abs(e["x"]) < 0.002 and abs(e["y"]) < 0.002 and abs(e["theta"]) < 0.02):
+    sys.exit("final error outside the bounds of Sec. 6.1: %s" % e)
+PY
+    done
+    ;;
+  eight)
+    run serial "$TASKS/../../tests/system/tasks/eight_40s.yaml" --driver serial
+    run emulator "$TASKS/../../tests/system/tasks/eight_40s.yaml" --driver emulator
+    for n in serial emulator; do
+      "$BIN/wmr-recording" export "$WORK/$n.db" --csv "$WORK/$n.csv" > /dev/null \
+        || fail "cannot export the $n recording"
+    done
+    $PY - "$WORK/serial.csv" "$WORK/emulator.csv" <<'PY' || fail "serial tracking off the emulator's"
+import csv, math, sys
+def errors(d):  # ‖e_p‖ of the estimate against the reference, by period, from 5 s on
+    pose = {int(r["seq"]): r for r in csv.DictReader(open(d + "/mario/pose.csv"))}
+    ref = {int(r["seq"]): r for r in csv.DictReader(open(d + "/mario/reference.csv"))}
+    e = [math.hypot(float(pose[k]["x"]) - float(ref[k]["x"]),
+                    float(pose[k]["y"]) - float(ref[k]["y"])) for k in sorted(set(pose) & set(ref))
+         if k >= 100]
+    if len(e) < 600:
+        sys.exit("%s: only %d periods with pose and reference after 5 s" % (d, len(e)))
+    return sum(e) / len(e), max(e)
+(sm, sx), (em, ex) = errors(sys.argv[1]), errors(sys.argv[2])
+print("after 5 s: mean |e_p| serial %.3f cm, emulator %.3f cm; max serial %.3f cm, emulator %.3f cm"
+      % (100 * sm, 100 * em, 100 * sx, 100 * ex))
+if abs(sm - em) > 0.001 or abs(sx - ex) > 0.003:
+    sys.exit("expected the serial path's mean within 0.1 cm and max within 0.3 cm of the emulator's")
+PY
+    ;;
+  unplug)
+    run unplug "$TASKS/forward_parking_dfl_posture.yaml" --driver serial \
+      --board-arg=--unplug-at=3 --board-arg=--unplug-for=1
+    grep -E "link down: device .*board\.tty.*hung up" "$WORK/unplug.err" | head -n 1 \
+      || fail "the robot's log does not say 'link down' with the device"
+    grep -q "link up (serial)" "$WORK/unplug.err" || fail "the robot's log does not say 'link up'"
+    "$BIN/wmr-recording" export "$WORK/unplug.db" --csv "$WORK/csv" > /dev/null \
+      || fail "cannot export the recording"
+    $PY - "$WORK/unplug.board.jsonl" "$WORK/csv/mario/robot_status.csv" "$WORK/unplug.json" <<'PY' \
+      || fail "the unplug was not handled as specified"
+import csv, json, sys
+def check(ok, why):  # not assert: a verdict must hold under PYTHONOPTIMIZE too
+    if not ok:
+        sys.exit(why)
+trace = [json.loads(l) for l in open(sys.argv[1])]
+moving = [l for l in trace if 2.5 <= l["t"] < 3.0]
+check(moving and any(l["cmd_right_radps"] != 0 or l["cmd_left_radps"] != 0 for l in moving),
+      "the wheels were not commanded before the unplug")
+after = [l for l in trace if 3.0 + 0.15 + 0.05 <= l["t"] < 4.0]
+stopped = [l for l in after if l["watchdog_stopped"] and l["cmd_right_radps"] == 0
+           and l["cmd_left_radps"] == 0]
+print("periods after 3 periods of the unplug until the replug: %d, wheels stopped in %d"
+      % (len(after), len(stopped)))
+check(after and len(stopped) == len(after), "the board's watchdog did not stop the wheels")
+first = min(l["t"] for l in trace if l["t"] >= 3.0 and l["watchdog_stopped"])
+print("first stopped period ends at t = %.3f s (unplug at 3.000 s)" % first)
+rows = list(csv.DictReader(open(sys.argv[2])))
+down = [r for r in rows if r["link_state"] == "1"]
+check(down, "no robot_status says link down")
+check("board.tty" in down[0]["link_reason"] and "hung up" in down[0]["link_reason"],
+      "link_reason does not name the device and the hang-up: %s" % down[0])
+print("robot_status:", down[0]["link_reason"])
+last = rows[-1]
+check(last["link_state"] == "0" and int(last["reconnects"]) >= 1 and int(last["link_downs"]) >= 1,
+      "the last robot_status is not up again after a reconnect: %s" % last)
+run = json.load(open(sys.argv[3]))
+check(run["ok"] and run["steps"][-1]["ended_by"] == "terminal_bounds",
+      "the task did not reach its goal: %s" % run["steps"])
+print("task after the unplug:", run["steps"][-1]["ended_by"], "settle", run["settle_s"])
+PY
+    ;;
+  *) fail "unknown case $CASE" ;;
+esac
+shm_check || fail "Fast DDS files left in /dev/shm"
+echo OK

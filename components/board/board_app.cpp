@@ -699,12 +699,13 @@ class Realtime {
       const std::uint8_t b = tx_cur_->bytes.bytes[tx_cur_->next++];
       if (!transmit(b, t)) tx_cur_->damaged = true;
     }
-    // The wire runs on its own clock: the next byte follows one byte time after this one was
-    // due. Only when the loop was late by more than a quarter of a byte (descheduled) does the
-    // wire restart from now: bytes never leave in a burst, and a frame of n bytes never takes
-    // less than (n - 1.25) byte times from its first byte to its last.
+    // The wire runs on its own clock, as a UART's does: the next byte is due one byte time after
+    // this one was due, however late the loop woke (a late byte is followed at once by those due
+    // meanwhile). Restarting from "now" instead would add every late wake-up to the frame, and on
+    // a loaded machine a 20.8 ms report took up to 33 ms (wmr bench serial). Only a loop late by
+    // more than a whole frame (descheduled for long) restarts the wire from now.
     const double now = now_s();
-    tx_end_ = now - t > 0.25 * bt_ ? now : t;
+    tx_end_ = now - t > 12.0 * bt_ ? now : t;
     if (tx_cur_ && tx_cur_->next == tx_cur_->bytes.size) finish_frame(now);
     schedule_tx(tx_end_);
   }

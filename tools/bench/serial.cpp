@@ -28,6 +28,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -158,6 +159,7 @@ int run(const Options& o) {
 
   // The board's side of the same frames.
   std::vector<double> latched;   // reports sent whole, in order
+  std::map<double, double> sent_of;  // latch time → when the board wrote the report's last byte
   std::vector<double> released;  // commands, in order
   std::vector<double> applied;
   std::vector<double> steps;  // inner step times seen (for the grid's phase)
@@ -169,6 +171,9 @@ int run(const Options& o) {
     if (!j.is_object()) continue;
     if (j.value("report_state", "") == "sent" && j["report_latched_s"].is_number()) {
       latched.push_back(j["report_latched_s"].get<double>());
+      if (j["report_sent_s"].is_number()) {
+        sent_of[latched.back()] = j["report_sent_s"].get<double>();
+      }
     }
     if (j.contains("commands") && j["commands"].is_array()) {
       for (const auto& cmd : j["commands"]) {
@@ -190,12 +195,23 @@ int run(const Options& o) {
   std::sort(latched.begin(), latched.end());
   std::vector<double> report_measured;
   std::vector<double> report_model;
+  std::vector<double> board_measured;  // latched → the board wrote the last byte (its pacing)
+  std::vector<double> board_model;
+  std::vector<double> pickup;  // the board wrote the last byte → the driver decoded the frame
+  std::vector<double> pickup_model;
   for (const double d : decoded) {
     const auto it = std::lower_bound(latched.begin(), latched.end(), d);
     if (it == latched.begin()) continue;
     const double l = *std::prev(it);
     report_measured.push_back(d - l);
-    report_model.push_back(*up.transmit(l, 10) - l);
+    const double model = *up.transmit(l, 10) - l;
+    report_model.push_back(model);
+    if (const auto s_it = sent_of.find(l); s_it != sent_of.end()) {
+      board_measured.push_back(s_it->second - l);
+      board_model.push_back(model);
+      pickup.push_back(d - s_it->second);
+      pickup_model.push_back(0.0);
+    }
   }
   // Commands: every one written was applied, in order. The board's inner steps lie on a 5 ms
   // grid; its phase is that of the applied times.
@@ -230,6 +246,8 @@ int run(const Options& o) {
     return j;
   };
   out["report_to_server"] = pair(report_measured, report_model);
+  out["report_board_write_end"] = pair(board_measured, board_model);
+  out["report_driver_pickup"] = {{"measured", stats_ms(pickup)}};
   out["command_to_wire_end"] = pair(wire_measured, wire_model);
   out["command_to_applied"] = pair(cmd_measured, cmd_model);
   out["link"] = {{"uplink_bytes_per_s", static_cast<double>(bytes_tx) / wall},
@@ -257,6 +275,12 @@ int run(const Options& o) {
                 j["model"]["median_ms"].get<double>(), j["model"]["p99_ms"].get<double>(),
                 j["median_diff_percent"].get<double>(), j["p99_diff_percent"].get<double>());
   }
+  const json& pk = out["report_driver_pickup"]["measured"];
+  std::printf("%-22s %10.3f %10.3f  (the board's pacing: latched -> last byte written)\n",
+              "  of which board", out["report_board_write_end"]["measured"]["median_ms"].get<double>(),
+              out["report_board_write_end"]["measured"]["p99_ms"].get<double>());
+  std::printf("%-22s %10.3f %10.3f  (last byte written -> frame decoded by the driver)\n",
+              "  of which pickup", pk["median_ms"].get<double>(), pk["p99_ms"].get<double>());
   std::printf("link: up %.1f B/s (%.1f %% of %.0f), down %.1f B/s (%.1f %%)\n",
               out["link"]["uplink_bytes_per_s"].get<double>(),
               100 * out["link"]["uplink_utilisation"].get<double>(), budget,

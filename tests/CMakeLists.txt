@@ -1,7 +1,7 @@
 # Multi-process system tests (label "system"): the six processes of components/ launched by
 # wmr-run (tools/run) and wmr-launch (tools/launch), checked against the in-process simulator.
 # Scripts in system/; each test has its own DDS domain id: wmr-run picks a free one in 150..199,
-# wmr-bench-realtime in 140..149; fixed ones are 200..231 (224-226: serial_realtime;
+# wmr-bench-realtime in 140..149; fixed ones are 200..231 (224-227: serial_realtime;
 # components/lockstep_check has 120..129,
 # components/robot 130..139 (130 refusals, 131 swap, 132 the bench_realtime smoke of tools/bench,
 # 133 free for hand runs), libs/bus 1..109); each test removes the Fast DDS
@@ -66,16 +66,19 @@ wmr_run_equals_sim(run_equals_sim.serial.cyclonedds.forward_parking_polar.superm
                    ${WMR_TASKS}/forward_parking_polar.yaml supermario --driver serial
                    --backend cyclonedds)
 
-# The real driver in real time through wmr-board (domains 224-226): the parking tasks reach the
+# The real driver in real time through wmr-board (domains 224-227): the parking tasks reach the
 # terminal bounds; 40 s of the eight tracks within 0.1 cm (mean) of the emulator driver; an
-# unplugged board stops its wheels within 3 periods, the link is reported down and comes back.
-foreach(c IN ITEMS parking eight unplug)
+# unplugged board stops its wheels within 3 periods, the link is reported down and comes back;
+# local_serial.yaml as shipped.
+foreach(c IN ITEMS parking eight unplug deployment)
   if(c STREQUAL "parking")
     set(d 224)
   elseif(c STREQUAL "eight")
     set(d 225)
-  else()
+  elseif(c STREQUAL "unplug")
     set(d 226)
+  else()
+    set(d 227)
   endif()
   add_test(NAME system.serial_realtime.${c}
            COMMAND ${WMR_SYS}/serial_realtime.sh ${WMR_BIN} ${d} ${WMR_TASKS} ${c}

@@ -10,9 +10,11 @@
 #                watchdog stops the wheels within 3 periods, robot_status and the log say
 #                "link down" naming the device, the driver reopens the link and the task still
 #                reaches its goal.
+# CASE deployment: deploy/deployments/local_serial.yaml launched as shipped parks the robot, and
+#                differs from local_realtime.yaml only in the driver.
 set -uo pipefail
 source "$(dirname "$0")/common.sh"
-BIN="$1" DOMAIN="$2" TASKS="$3" CASE="$4"
+BIN="$(cd "$1" && pwd)" DOMAIN="$2" TASKS="$(cd "$3" && pwd)" CASE="$4"
 WORK="$(mktemp -d /tmp/wmr-systest-XXXXXX)"
 trap 'rm -rf "$WORK"' EXIT
 PY=/usr/bin/python3
@@ -112,6 +114,18 @@ check(run["ok"] and run["steps"][-1]["ended_by"] == "terminal_bounds",
       "the task did not reach its goal: %s" % run["steps"])
 print("task after the unplug:", run["steps"][-1]["ended_by"], "settle", run["settle_s"])
 PY
+    ;;
+  deployment)
+    # deploy/deployments/local_serial.yaml as shipped (its pty link and recordings in $WORK).
+    (cd "$WORK" && "$BIN/wmr-launch" "$TASKS/../deployments/local_serial.yaml" --domain "$DOMAIN" \
+      > launch.log 2>&1) || { tail -n 40 "$WORK/launch.log" >&2; fail "local_serial.yaml failed"; }
+    grep -q "succeeded (terminal_bounds)" "$WORK/launch.log" || fail "the task did not succeed"
+    grep -q "link (serial): up" "$WORK/launch.log" || fail "the robot did not use the serial link"
+    # It differs from local_realtime.yaml only in the board entry and the robot's driver.
+    diff <(grep -v '^#' "$TASKS/../deployments/local_realtime.yaml") \
+         <(grep -v '^#' "$TASKS/../deployments/local_serial.yaml") | grep '^[<>]' \
+      | grep -vE 'name: local_|--deployment, local_|name: board|executable: wmr-board|--link, wmr-board.tty|--initial-pose-from|--driver, (emulator|serial)|--reconnect,' \
+      && fail "local_serial.yaml differs from local_realtime.yaml beyond the driver"
     ;;
   *) fail "unknown case $CASE" ;;
 esac

@@ -122,10 +122,10 @@ PY
     grep -q "succeeded (terminal_bounds)" "$WORK/launch.log" || fail "the task did not succeed"
     grep -q "link (serial): up" "$WORK/launch.log" || fail "the robot did not use the serial link"
     # It differs from local_realtime.yaml only in the board entry and the robot's driver.
-    diff <(grep -v '^#' "$TASKS/../deployments/local_realtime.yaml") \
-         <(grep -v '^#' "$TASKS/../deployments/local_serial.yaml") | grep '^[<>]' \
-      | grep -vE 'name: local_|--deployment, local_|name: board|executable: wmr-board|--link, wmr-board.tty|--initial-pose-from|--driver, (emulator|serial)|--reconnect,' \
-      && fail "local_serial.yaml differs from local_realtime.yaml beyond the driver"
+    extra="$(diff <(grep -v '^#' "$TASKS/../deployments/local_realtime.yaml") \
+                  <(grep -v '^#' "$TASKS/../deployments/local_serial.yaml") | grep '^[<>]' \
+      | grep -vE 'name: local_|--deployment, local_|name: board|executable: wmr-board|--link, wmr-board.tty|--initial-pose-from|--driver, (emulator|serial)|--reconnect,' || true)"
+    [[ -z "$extra" ]] || fail "local_serial.yaml differs from local_realtime.yaml beyond the driver: $extra"
     ;;
   *) fail "unknown case $CASE" ;;
 esac

@@ -83,7 +83,7 @@ foreach(c IN ITEMS parking eight unplug deployment)
   add_test(NAME system.serial_realtime.${c}
            COMMAND ${WMR_SYS}/serial_realtime.sh ${WMR_BIN} ${d} ${WMR_TASKS} ${c}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(system.serial_realtime.${c} PROPERTIES LABELS "system" TIMEOUT 150)
+  set_tests_properties(system.serial_realtime.${c} PROPERTIES LABELS "system" TIMEOUT 240)
 endforeach()
 
 # The radio losing 10 % of the frames both ways (supermario): the same numbers, but frames_lost

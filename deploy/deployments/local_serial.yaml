@@ -13,16 +13,16 @@ components:
   - name: board
     executable: wmr-board
     args: [--link, wmr-board.tty, --profile, supermario,
-           --initial-pose-from, "${WMR_DEPLOYMENT_DIR}/../tasks/forward_parking_polar.yaml"]
+           --initial-pose-from, "${WMR_DEPLOYMENT_DIR}/../tasks/forward_parking_dfl_posture.yaml"]
   - name: recorder
     executable: wmr-recorder
     args: [--mode, realtime, --profile, supermario, --out, recordings/,
            --deployment, local_serial,
-           --task-file, "${WMR_DEPLOYMENT_DIR}/../tasks/forward_parking_polar.yaml"]
+           --task-file, "${WMR_DEPLOYMENT_DIR}/../tasks/forward_parking_dfl_posture.yaml"]
   - name: odometry
     executable: wmr-odometry
     args: [--mode, realtime, --profile, supermario,
-           --initial-pose-from, "${WMR_DEPLOYMENT_DIR}/../tasks/forward_parking_polar.yaml"]
+           --initial-pose-from, "${WMR_DEPLOYMENT_DIR}/../tasks/forward_parking_dfl_posture.yaml"]
   - name: planner
     executable: wmr-planner
     args: [--mode, realtime, --profile, supermario]
@@ -30,14 +30,14 @@ components:
     executable: wmr-controller
     ok_exit: [0, 1]  # 1: a step failed (the supervisor's exit code says so)
     args: [--mode, realtime, --profile, supermario,
-           --initial-pose-from, "${WMR_DEPLOYMENT_DIR}/../tasks/forward_parking_polar.yaml"]
+           --initial-pose-from, "${WMR_DEPLOYMENT_DIR}/../tasks/forward_parking_dfl_posture.yaml"]
   - name: supervisor
     executable: wmr-supervisor
     args: [--mode, realtime, --profile, supermario,
-           "${WMR_DEPLOYMENT_DIR}/../tasks/forward_parking_polar.yaml"]
+           "${WMR_DEPLOYMENT_DIR}/../tasks/forward_parking_dfl_posture.yaml"]
     exit_with: true
   - name: robot
     executable: wmr-robot
     args: [--mode, realtime, --profile, supermario, --driver, serial, --device, wmr-board.tty,
            --reconnect,
-           --initial-pose-from, "${WMR_DEPLOYMENT_DIR}/../tasks/forward_parking_polar.yaml"]
+           --initial-pose-from, "${WMR_DEPLOYMENT_DIR}/../tasks/forward_parking_dfl_posture.yaml"]

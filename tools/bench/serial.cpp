@@ -28,8 +28,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <thread>
 #include <vector>
@@ -158,9 +158,9 @@ int run(const Options& o) {
   cleanup.pid = -1;
 
   // The board's side of the same frames.
-  std::vector<double> latched;   // reports sent whole, in order
+  std::vector<double> latched;       // reports sent whole, in order
   std::map<double, double> sent_of;  // latch time → when the board wrote the report's last byte
-  std::vector<double> released;  // commands, in order
+  std::vector<double> released;      // commands, in order
   std::vector<double> applied;
   std::vector<double> steps;  // inner step times seen (for the grid's phase)
   std::uint64_t bytes_rx = 0;
@@ -277,7 +277,8 @@ int run(const Options& o) {
   }
   const json& pk = out["report_driver_pickup"]["measured"];
   std::printf("%-22s %10.3f %10.3f  (the board's pacing: latched -> last byte written)\n",
-              "  of which board", out["report_board_write_end"]["measured"]["median_ms"].get<double>(),
+              "  of which board",
+              out["report_board_write_end"]["measured"]["median_ms"].get<double>(),
               out["report_board_write_end"]["measured"]["p99_ms"].get<double>());
   std::printf("%-22s %10.3f %10.3f  (last byte written -> frame decoded by the driver)\n",
               "  of which pickup", pk["median_ms"].get<double>(), pk["p99_ms"].get<double>());

@@ -1196,20 +1196,6 @@ void require(bool ok, const std::string& what, const std::string& expected) {
 
 }  // namespace
 
-Pose2 parse_pose(std::string_view text) {
-  Pose2 p;
-  std::stringstream ss{std::string(text)};
-  char c1 = 0;
-  char c2 = 0;
-  std::string rest;
-  if (!(ss >> p.x >> c1 >> p.y >> c2 >> p.theta) || c1 != ',' || c2 != ',' || (ss >> rest) ||
-      !is_finite(p)) {
-    throw std::invalid_argument("--initial-pose '" + std::string(text) +
-                                "': expected x,y,theta (m, m, rad), e.g. -1,-1,0");
-  }
-  return p;
-}
-
 sim::RunConfig run_config(const BoardOptions& o) {
   sim::RunConfig rc = config::build_run_config(o.profile, o.seed, o.sets);
   if (o.period_s != 0.0) rc.period_s = o.period_s;

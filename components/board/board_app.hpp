@@ -61,9 +61,6 @@ struct BoardOptions {
   Faults faults;
 };
 
-/// "x,y,theta" (m, m, rad). @throws std::invalid_argument naming the text and the format.
-Pose2 parse_pose(std::string_view text);
-
 /// The run configuration of `options` (profile, seed, --set), period_s filled in.
 /// @throws std::invalid_argument naming the bad setting.
 sim::RunConfig run_config(const BoardOptions& options);

@@ -17,6 +17,7 @@
 #include <system_error>
 
 #include "board_app.hpp"
+#include "wmr/config/pose_text.hpp"
 #include "wmr/config/task_file.hpp"
 
 int main(int argc, char** argv) {
@@ -91,8 +92,15 @@ int main(int argc, char** argv) {
     if (dead->count() > 0) f.dead_at_s = dead_at;
     if (reboot->count() > 0) f.reboot_at_s = reboot_at;
     if (unplug->count() > 0) f.unplug_at_s = unplug_at;
-    o.initial_pose = pose_from.empty() ? wmr::board_app::parse_pose(pose)
-                                       : wmr::config::load_task_file(pose_from).initial_pose;
+    if (!pose_from.empty()) {
+      o.initial_pose = wmr::config::load_task_file(pose_from).initial_pose;
+    } else {
+      try {
+        o.initial_pose = wmr::config::parse_pose(pose);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(std::string("--initial-") + e.what());  // --initial-pose '…'
+      }
+    }
     wmr::board_app::validate(o);
   } catch (const std::exception& e) {
     std::cerr << "wmr-board: " << e.what() << "\n";

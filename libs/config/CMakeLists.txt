@@ -1,6 +1,6 @@
 # wmr_config: files → validated structs (task files today). Uses yaml-cpp; no DDS.
 find_package(yaml-cpp REQUIRED)
-add_library(wmr_config src/task_file.cpp src/run_settings.cpp)
+add_library(wmr_config src/task_file.cpp src/run_settings.cpp src/pose_text.cpp)
 add_library(wmr::config ALIAS wmr_config)
 target_include_directories(wmr_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(wmr_config PUBLIC wmr_core PRIVATE yaml-cpp wmr_warnings)

@@ -70,19 +70,6 @@ void add_common_options(CLI::App& app, CommonOptions& o, bool multi_robot) {
       ->capture_default_str();
 }
 
-Pose2 parse_pose(std::string_view text) {
-  Pose2 p;
-  std::stringstream ss{std::string(text)};
-  char c1 = 0;
-  char c2 = 0;
-  std::string rest;
-  if (!(ss >> p.x >> c1 >> p.y >> c2 >> p.theta) || c1 != ',' || c2 != ',' || (ss >> rest)) {
-    throw std::invalid_argument("pose '" + std::string(text) +
-                                "': expected x,y,theta (m, m, rad), e.g. -1,-1,0");
-  }
-  return p;
-}
-
 void add_initial_pose_option(CLI::App& app, Pose2& pose) {
   auto* given = app.add_option_function<std::string>(
                        "--initial-pose", [&pose](const std::string& s) { pose = parse_pose(s); },

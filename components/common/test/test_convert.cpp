@@ -227,6 +227,8 @@ TEST(ComponentOptions, ParsePose) {
   EXPECT_THROW(parse_pose("1,2"), std::invalid_argument);
   EXPECT_THROW(parse_pose("1;2;3"), std::invalid_argument);
   EXPECT_THROW(parse_pose("1,2,3,4"), std::invalid_argument);
+  EXPECT_THROW(parse_pose("nan,0,0"), std::invalid_argument) << "a NaN pose is refused";
+  EXPECT_THROW(parse_pose("0,inf,0"), std::invalid_argument);
 }
 
 }  // namespace

@@ -24,6 +24,7 @@
 #include <system_error>
 #include <vector>
 
+#include "temp_dir.hpp"
 #include "wmr/link/serial_frame.hpp"
 #include "wmr/robot/emulator.hpp"
 #include "wmr/serial/serial_driver.hpp"
@@ -153,25 +154,7 @@ class Board {
   std::vector<DecodeEvent> received_;
 };
 
-/// A fresh directory, removed at the end of the test.
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "wmr-serial-XXXXXX").string();
-    if (::mkdtemp(tmpl.data()) == nullptr) throw std::system_error(errno, std::generic_category());
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  [[nodiscard]] std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  std::filesystem::path path_;
-};
+using test::TempDir;
 
 SerialDriverConfig config_for(const std::string& device) {
   SerialDriverConfig c;

@@ -17,6 +17,7 @@
 #include <system_error>
 #include <vector>
 
+#include "temp_dir.hpp"
 #include "wmr/serial/tty.hpp"
 
 namespace wmr::serial {
@@ -50,24 +51,7 @@ struct PtyGuard {
   }
 };
 
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "wmr-tty-XXXXXX").string();
-    if (::mkdtemp(tmpl.data()) == nullptr) throw std::system_error(errno, std::generic_category());
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  [[nodiscard]] std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  std::filesystem::path path_;
-};
+using test::TempDir;
 
 TEST(Baud, KnownRatesGiveTheirTermiosConstant) {
   EXPECT_EQ(baud_constant(4800), static_cast<unsigned>(B4800));

@@ -19,6 +19,7 @@
 
 #include "wmr/bus/endpoints.hpp"
 #include "wmr/bus/participant.hpp"
+#include "wmr/config/pose_text.hpp"
 #include "wmr/kinematics/types.hpp"
 #include "wmr/sim/runner.hpp"
 
@@ -57,8 +58,8 @@ void add_common_options(CLI::App& app, CommonOptions& options, bool multi_robot 
 /// file's `initial_pose`, so that a deployment names it once); the two exclude each other.
 void add_initial_pose_option(CLI::App& app, Pose2& pose);
 
-/// "x,y,theta" → Pose2. @throws std::invalid_argument naming the text.
-Pose2 parse_pose(std::string_view text);
+/// "x,y,theta" → Pose2 (config::parse_pose). @throws std::invalid_argument naming the text.
+using config::parse_pose;
 
 /// What run() is given.
 struct Context {

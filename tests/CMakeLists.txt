@@ -1,7 +1,7 @@
 # Multi-process system tests (label "system"): the six processes of components/ launched by
 # wmr-run (tools/run) and wmr-launch (tools/launch), checked against the in-process simulator.
 # Scripts in system/; each test has its own DDS domain id: wmr-run picks a free one in 150..199,
-# wmr-bench-realtime in 140..149; fixed ones are 200..231 (224-227: serial_realtime;
+# wmr-bench-realtime in 140..149; fixed ones are 200..231 (224-228: serial_realtime;
 # components/lockstep_check has 120..129,
 # components/robot 130..139 (130 refusals, 131 swap, 132 the bench_realtime smoke of tools/bench,
 # 133 free for hand runs), libs/bus 1..109); each test removes the Fast DDS
@@ -85,6 +85,12 @@ foreach(c IN ITEMS parking eight unplug deployment)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(system.serial_realtime.${c} PROPERTIES LABELS "system" TIMEOUT 240)
 endforeach()
+# The unplug with every process on Cyclone DDS (domain 228).
+add_test(NAME system.serial_realtime.unplug.cyclonedds
+         COMMAND ${WMR_SYS}/serial_realtime.sh ${WMR_BIN} 228 ${WMR_TASKS} unplug cyclonedds
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(system.serial_realtime.unplug.cyclonedds PROPERTIES LABELS "system"
+                     TIMEOUT 240)
 
 # The radio losing 10 % of the frames both ways (supermario): the same numbers, but frames_lost
 # counts the uplink's only (the downlink's are not on the bus).

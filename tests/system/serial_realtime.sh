@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The real driver in real time: the robot process drives wmr-board over a pty at 4800 bit/s
 # (docs/DRIVERS.md), supermario profile, on DDS domain DOMAIN (fixed; no other test uses it).
-#   serial_realtime.sh BIN_DIR DOMAIN TASKS_DIR CASE
+#   serial_realtime.sh BIN_DIR DOMAIN TASKS_DIR CASE [BACKEND]   (default: fastdds)
 # CASE parking:  forward_parking_dfl_posture and parallel_parking_dfl reach the terminal bounds,
 #                forward_parking_polar ends within 3 mm (the 8-bit dead band; see below).
 # CASE eight:    40 s of the eight through the serial driver and through the emulator driver, one
@@ -15,7 +15,7 @@
 #                differs from local_realtime.yaml only in the driver.
 set -uo pipefail
 source "$(dirname "$0")/common.sh"
-BIN="$(cd "$1" && pwd)" DOMAIN="$2" TASKS="$(cd "$3" && pwd)" CASE="$4"
+BIN="$(cd "$1" && pwd)" DOMAIN="$2" TASKS="$(cd "$3" && pwd)" CASE="$4" BACKEND="${5:-fastdds}"
 WORK="$(mktemp -d /tmp/wmr-systest-XXXXXX)"
 trap 'rm -rf "$WORK"' EXIT
 PY=/usr/bin/python3
@@ -26,6 +26,7 @@ run() {
   local name="$1" task="$2"
   shift 2
   "$BIN/wmr-run" "$task" --mode realtime --profile supermario --domain "$DOMAIN" --json \
+    --backend "$BACKEND" \
     --record "$WORK/$name.db" "$@" > "$WORK/$name.json" 2> "$WORK/$name.err"
   local rc=$?
   tail -n 1 "$WORK/$name.err"

@@ -129,6 +129,11 @@ wmr::launch::Deployment make_deployment(const Options& o, const wmr::task::Plan&
 std::map<std::uint64_t, wmr::Pose2> board_truth(const fs::path& trace, const wmr::Pose2& initial) {
   std::map<std::uint64_t, wmr::Pose2> out{{0, initial}};
   std::ifstream f(trace);
+  if (!f) {
+    throw std::runtime_error(trace.string() +
+                             ": no board trace (a serial run's truth; wmr run --record keeps it "
+                             "beside the recording)");
+  }
   for (std::string line; std::getline(f, line);) {
     const auto j = nlohmann::json::parse(line, nullptr, /*allow_exceptions=*/false);
     if (!j.is_object() || !j.contains("period") || !j.contains("x")) continue;
@@ -174,9 +179,31 @@ int run(Options& o) {
     lo.domain = wmr::launch::pick_free_domain(150, 199);
   }
 
+  if (o.driver == "serial" && o.mode == "lockstep" &&
+      ((config.uplink && config.uplink->stationary_loss() > 0.0) ||
+       (config.downlink && config.downlink->stationary_loss() > 0.0))) {
+    std::cerr << "wmr run: --driver serial in lockstep: the radio loses no frames there (a pty "
+                 "loses no bytes, and wmr-board --lockstep models no loss), so the radio.* loss "
+                 "settings would make it differ from wmr sim; use --mode realtime with "
+                 "--board-arg=--drop-bytes=P for a lossy serial link\n";
+    return 2;
+  }
   if (!o.from_recording.empty()) {
     // Report a recording again (the options must be those of its run: profile, seed, --set).
-    auto rebuilt = wmr::run::rebuild(o.from_recording, o.robot, plan, config, o.mode == "lockstep");
+    // A serial run's truth: the board's trace kept beside the recording (lockstep), else none.
+    std::map<std::uint64_t, wmr::Pose2> board;
+    wmr::run::TruthSource truth;
+    if (o.driver == "serial") {
+      if (o.mode == "lockstep") {
+        board = board_truth(fs::path(o.from_recording).replace_extension(".board.jsonl"),
+                            plan.initial_pose);
+        truth.by_period = &board;
+      } else {
+        truth.estimate = true;
+      }
+    }
+    auto rebuilt =
+        wmr::run::rebuild(o.from_recording, o.robot, plan, config, o.mode == "lockstep", truth);
     for (const auto& w : rebuilt.warnings) std::cerr << "wmr run: warning: " << w << "\n";
     const auto& r = rebuilt.result;
     std::cout << (o.json ? wmr::report::to_json(r).dump(2) + "\n" : wmr::report::table({r}));

@@ -215,7 +215,7 @@ struct RecordingWriter::Impl {
     {
       std::lock_guard lock(mutex);
       for (std::size_t i : b.created) create_table(i, topics[i].spec);
-      added.resize(topics.size());
+      added.resize(topics.size());  // add_topic() may grow `topics` once the lock is released
     }
     for (const auto& r : b.rows) {
       sql::Stmt& st = *inserts.at(r.topic);
@@ -245,6 +245,8 @@ struct RecordingWriter::Impl {
         added[g.topic].seq_gaps += g.next_seq - g.after_seq - 1;
       }
     }
+    // Only the topics this batch knew (`added`): one registered since has no table in this
+    // transaction yet; the next batch creates it and writes its topic row.
     std::vector<TopicState> snapshot;
     {
       std::lock_guard lock(mutex);
@@ -252,7 +254,7 @@ struct RecordingWriter::Impl {
         topics[i].in_part.samples += added[i].samples;
         topics[i].in_part.seq_gaps += added[i].seq_gaps;
       }
-      snapshot = topics;
+      snapshot.assign(topics.begin(), topics.begin() + static_cast<std::ptrdiff_t>(added.size()));
     }
     for (std::size_t i = 0; i < snapshot.size(); ++i) {
       if (added[i].samples != 0 || added[i].seq_gaps != 0 ||

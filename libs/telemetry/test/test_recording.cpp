@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <fstream>
 #include <thread>
@@ -128,6 +129,47 @@ TEST_F(RecordingTest, SplitsBySizeAndReadsThePartsInOrder) {
   EXPECT_EQ(second.meta("part"), std::to_string(parts - 1));
   EXPECT_EQ(second.meta("mode"), "realtime");
   EXPECT_GT(second.topic("mario", "pose").samples, 0u);
+}
+
+// Topics registered while a commit is under way (the recorder discovers robots while writing):
+// the commit must not index its per-topic counts with a newer, larger topic list (a
+// heap-buffer-overflow, seen by AddressSanitizer), and every sample and topic must arrive.
+TEST_F(RecordingTest, TopicsAddedWhileCommittingAreAllRecorded) {
+  const fs::path file = dir_ / "race.db";
+  constexpr std::size_t kTopics = 300;
+  constexpr std::uint32_t kPerTopic = 20;
+  WriterOptions o;
+  o.commit_period_s = 0.001;
+  {
+    RecordingWriter w(file, {}, o);
+    const auto first = w.add_topic(topic_spec<bus::Pose>("mario", "pose", "state"));
+    std::atomic<std::size_t> registered{1};
+    std::thread adder([&] {
+      for (std::size_t i = 1; i < kTopics; ++i) {
+        const auto id =
+            w.add_topic(topic_spec<bus::Pose>("r" + std::to_string(i), "pose", "state"));
+        for (std::uint32_t k = 0; k < kPerTopic; ++k) w.append_message(id, k, pose(k));
+        registered.store(i + 1);
+      }
+    });
+    std::uint32_t k = 0;
+    while (registered.load() < kTopics) {
+      for (int j = 0; j < 200; ++j, ++k) w.append_message(first, k, pose(k));
+      w.flush();  // commits on this thread too, with its own batch
+    }
+    adder.join();
+    w.close();
+    EXPECT_EQ(w.counters(first).samples, k);
+    EXPECT_EQ(w.counters(first).seq_gaps, 0u);
+    const auto rec = Recording::open(file);
+    ASSERT_EQ(rec.topics().size(), kTopics);
+    EXPECT_EQ(rec.topic("mario", "pose").samples, k);
+    for (std::size_t i = 1; i < kTopics; ++i) {
+      const std::string robot = "r" + std::to_string(i);
+      EXPECT_EQ(rec.topic(robot, "pose").samples, kPerTopic) << robot;
+      EXPECT_EQ(rec.read<bus::Pose>(robot, "pose").size(), kPerTopic) << robot;
+    }
+  }
 }
 
 TEST_F(RecordingTest, SplitsByDuration) {

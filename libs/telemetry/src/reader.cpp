@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "sqlite.hpp"
+#include "wmr/bus/topics.hpp"
 #include "wmr/telemetry/writer.hpp"
 
 namespace wmr::telemetry {
@@ -190,6 +191,24 @@ void write_file(const fs::path& p, const std::string& text) {
   if (!f) throw RecordingError("cannot write " + p.string());
 }
 
+void check_export_names(const Recording& rec, const TopicSummary& s) {
+  if (!bus::is_valid_robot_name(s.robot)) {
+    throw RecordingError(rec.path().string() + ": topic " + s.table + ": robot name '" + s.robot +
+                         "' is not a valid robot name (expected 1.." +
+                         std::to_string(bus::kRobotNameMax) +
+                         " characters [A-Za-z0-9_] starting with a letter); nothing exported");
+  }
+  const bool known = std::any_of(bus::kTopicTable.begin(), bus::kTopicTable.end(),
+                                 [&](const bus::TopicInfo& t) { return t.suffix == s.topic; });
+  if (!known) {
+    std::string list;
+    for (const auto& t : bus::kTopicTable)
+      list += (list.empty() ? "" : ", ") + std::string(t.suffix);
+    throw RecordingError(rec.path().string() + ": topic " + s.table + ": topic name '" + s.topic +
+                         "' is not a known topic (expected one of " + list + "); nothing exported");
+  }
+}
+
 }  // namespace
 
 std::vector<fs::path> export_csv(const Recording& rec, const fs::path& dir,
@@ -214,6 +233,9 @@ std::vector<fs::path> export_csv(const Recording& rec, const fs::path& dir,
       }
     }
   }
+  // Robot and topic names come from the file: data, never paths. Every one is checked before
+  // anything is written (a crafted recording must not write outside `dir`).
+  for (const TopicSummary* s : chosen) check_export_names(rec, *s);
   std::vector<fs::path> written;
   for (const TopicSummary* s : chosen) {
     std::string text = "recv_ns";

@@ -1,6 +1,7 @@
 // Writing and reading recordings: counts, gaps, splits, a SIGKILL mid-recording, bad input.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -273,6 +274,57 @@ TEST_F(RecordingTest, ExportsCsvPerTopic) {
   EXPECT_EQ(header, "recv_ns,robot,seq,stamp_ns,x,y,theta,v,omega");
   EXPECT_EQ(row0, "10,mario,0,0,0,0,1,0,0");
   EXPECT_THROW(export_csv(Recording::open(file), dir_ / "csv2", {"mario/wheels"}), RecordingError);
+}
+
+// A crafted recording whose topic row names a robot or topic that is a path: the export refuses
+// it, naming the bad name and what is expected, and writes nothing at all.
+TEST_F(RecordingTest, ExportRefusesRobotAndTopicNamesThatArePaths) {
+  const fs::path file = dir_ / "evil.db";
+  {
+    RecordingWriter w(file, {});
+    const auto id = w.add_topic(topic_spec<bus::Pose>("mario", "pose", "state"));
+    w.append_message(id, 1, pose(1));
+  }
+  const fs::path outside = dir_ / "outside";
+  const fs::path absolute = dir_ / "abs";
+  struct Case {
+    std::string robot, topic, bad;
+  };
+  const std::vector<Case> cases{
+      {"../outside", "pose", "robot name '../outside'"},
+      {absolute.string(), "pose", "robot name '" + absolute.string() + "'"},
+      {"mario", "../../outside/pose", "topic name '../../outside/pose'"},
+      {"mario", "wheels", "topic name 'wheels'"},
+      {std::string(33, 'a'), "pose", "robot name '" + std::string(33, 'a') + "'"},
+  };
+  for (const auto& c : cases) {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
+    sqlite3_stmt* st = nullptr;
+    ASSERT_EQ(sqlite3_prepare_v2(db, "UPDATE topics SET robot = ?, topic = ?", -1, &st, nullptr),
+              SQLITE_OK);
+    sqlite3_bind_text(st, 1, c.robot.c_str(), -1, SQLITE_TRANSIENT);
+    sqlite3_bind_text(st, 2, c.topic.c_str(), -1, SQLITE_TRANSIENT);
+    EXPECT_EQ(sqlite3_step(st), SQLITE_DONE);
+    sqlite3_finalize(st);
+    sqlite3_close(db);
+
+    const fs::path out = dir_ / "csv";
+    try {
+      export_csv(Recording::open(file), out);
+      ADD_FAILURE() << c.robot << "/" << c.topic << " was exported";
+    } catch (const RecordingError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(c.bad), std::string::npos) << what;
+      EXPECT_NE(what.find("expected"), std::string::npos) << what;
+    }
+    EXPECT_FALSE(fs::exists(out)) << c.robot << "/" << c.topic;  // not even metadata.csv
+    EXPECT_FALSE(fs::exists(outside)) << c.robot << "/" << c.topic;
+    EXPECT_FALSE(fs::exists(absolute)) << c.robot << "/" << c.topic;
+    fs::remove_all(out);
+    fs::remove_all(outside);
+    fs::remove_all(absolute);
+  }
 }
 
 TEST_F(RecordingTest, RobotStatusRoundTripsThroughTheFileAndExports) {

@@ -27,14 +27,35 @@ extern "C" void on_signal(int /*signal*/) {
 std::uint32_t default_domain() {
   const char* env = std::getenv("WMR_DOMAIN");
   if (env == nullptr || *env == '\0') return 0;
-  try {
-    return static_cast<std::uint32_t>(std::stoul(env));
-  } catch (const std::exception&) {
-    throw std::invalid_argument(std::string("WMR_DOMAIN = '") + env + "': expected a number");
-  }
+  return parse_domain(env, "WMR_DOMAIN");
 }
 
 }  // namespace
+
+std::uint32_t parse_domain(std::string_view text, std::string_view what) {
+  const auto bad = [&] {
+    return std::invalid_argument(std::string(what) + " = '" + std::string(text) +
+                                 "': expected a DDS domain id 0.." +
+                                 std::to_string(bus::kMaxDomainId) + " in decimal digits");
+  };
+  if (text.empty()) throw bad();
+  std::uint32_t value = 0;
+  for (const char c : text) {
+    if (c < '0' || c > '9') throw bad();
+    value = value * 10 + static_cast<std::uint32_t>(c - '0');
+    if (value > bus::kMaxDomainId) throw bad();  // before it can wrap
+  }
+  return value;
+}
+
+void check_log_level(std::string_view level) {
+  for (const auto l : kLogLevels) {
+    if (l == level) return;
+  }
+  std::string list;
+  for (const auto l : kLogLevels) list += (list.empty() ? "" : "|") + std::string(l);
+  throw std::invalid_argument("log level '" + std::string(level) + "': expected one of " + list);
+}
 
 std::string_view to_string(Mode m) {
   return m == Mode::kLockstep ? "lockstep" : "realtime";
@@ -48,8 +69,9 @@ void add_common_options(CLI::App& app, CommonOptions& o, bool multi_robot) {
     app.add_option("--robot", o.robot, "robot name (topics <robot>/...)")->capture_default_str();
   }
   app.add_option("--backend", o.backend, "fastdds|cyclonedds (default $WMR_BACKEND, else fastdds)");
-  app.add_option("--domain", o.domain, "DDS domain id (default $WMR_DOMAIN, else 0)")
-      ->check(CLI::Range(0u, bus::kMaxDomainId));
+  app.add_option_function<std::string>(
+      "--domain", [&o](const std::string& s) { o.domain = parse_domain(s, "--domain"); },
+      "DDS domain id 0.." + std::to_string(bus::kMaxDomainId) + " (default $WMR_DOMAIN, else 0)");
   app.add_option("--dds-profile", o.dds_profile,
                  "vendor participant profile file (default: loopback only)");
   app.add_option("--qos-file", o.qos_file, "endpoint QoS profiles file (default: deploy/qos)");
@@ -67,7 +89,17 @@ void add_common_options(CLI::App& app, CommonOptions& o, bool multi_robot) {
   app.add_option("--seed", o.seed, "random seed of the run")->capture_default_str();
   app.add_option("--set", o.sets, "run setting key=value (as wmr sim --set)");
   app.add_option("--log-level", o.log_level, "trace|debug|info|warn|error|critical|off")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(
+          [](const std::string& s) {
+            try {
+              check_log_level(s);
+            } catch (const std::invalid_argument& e) {
+              return std::string(e.what());
+            }
+            return std::string();
+          },
+          "LEVEL");
 }
 
 Pose2 parse_pose(std::string_view text) {

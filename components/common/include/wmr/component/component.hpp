@@ -9,6 +9,7 @@
 /// parse CLI → build config and participant → run(context) until stop_requested() or the end →
 /// destructors shut the bus down (no /dev/shm leftovers).
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -59,6 +60,19 @@ void add_initial_pose_option(CLI::App& app, Pose2& pose);
 
 /// "x,y,theta" → Pose2. @throws std::invalid_argument naming the text.
 Pose2 parse_pose(std::string_view text);
+
+/// A DDS domain id given by `what` (e.g. "--domain", "WMR_DOMAIN"): decimal digits only (no sign,
+/// space or prefix), 0..bus::kMaxDomainId. @throws std::invalid_argument naming `what`, the text
+/// and the range (no wrap: 4294967301 is refused, not domain 5).
+std::uint32_t parse_domain(std::string_view text, std::string_view what);
+
+/// The log levels --log-level takes, most verbose first.
+inline constexpr std::array<std::string_view, 7> kLogLevels{"trace", "debug",    "info", "warn",
+                                                            "error", "critical", "off"};
+
+/// @throws std::invalid_argument naming `level` and listing kLogLevels unless it is one of them
+/// (a typo must not silently turn logging off).
+void check_log_level(std::string_view level);
 
 /// What run() is given.
 struct Context {

@@ -32,6 +32,7 @@
 #include "launch/launcher.hpp"
 #include "run/recording.hpp"
 #include "sim/report.hpp"
+#include "wmr/component/component.hpp"
 #include "wmr/config/run_settings.hpp"
 #include "wmr/config/task_file.hpp"
 
@@ -52,7 +53,7 @@ struct Options {
   std::string record;
   std::string from_recording;
   bool json = false;
-  std::optional<unsigned> domain;
+  std::optional<std::string> domain;  ///< checked by component::parse_domain
   std::string robot = "mario";
   bool quiet = false;
   double grace_s = 3.0;
@@ -167,9 +168,9 @@ int run(Options& o) {
     lo.backend_of[b.substr(0, eq)] = value;
   }
   if (o.domain) {
-    lo.domain = o.domain;
+    lo.domain = wmr::component::parse_domain(*o.domain, "--domain");
   } else if (const char* env = std::getenv("WMR_DOMAIN"); env != nullptr && *env != '\0') {
-    lo.domain = static_cast<unsigned>(std::stoul(env));
+    lo.domain = wmr::component::parse_domain(env, "WMR_DOMAIN");
   } else {
     lo.domain = wmr::launch::pick_free_domain(150, 199);
   }
@@ -294,8 +295,8 @@ int main(int argc, char** argv) {
   app.add_option("--from-recording", o.from_recording,
                  "start nothing: report the recording FILE.db (a --record of an earlier run "
                  "with the same options)");
-  app.add_option("--domain", o.domain, "DDS domain id (default $WMR_DOMAIN, else a free one)")
-      ->check(CLI::Range(0, 232));
+  app.add_option("--domain", o.domain,
+                 "DDS domain id 0..232 (default $WMR_DOMAIN, else a free one)");
   app.add_option("--robot", o.robot, "robot name")->capture_default_str();
   app.add_flag("--quiet", o.quiet,
                "components' log lines to the recording's launch.log (shown if the run breaks)");

@@ -63,9 +63,12 @@ class RunMainRefuses : public ::testing::Test {
     args.insert(args.begin(), "wmr-test");
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
+    // One logger name per test: a run that gets as far as the logger (the bug) must not make
+    // the next test fail for another reason.
+    const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
     ::testing::internal::CaptureStderr();
     const int rc =
-        run_main("test", static_cast<int>(argv.size()), argv.data(), nullptr, [this](Context&) {
+        run_main(name, static_cast<int>(argv.size()), argv.data(), nullptr, [this](Context&) {
           ran_ = true;
           return 0;
         });

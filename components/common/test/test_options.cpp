@@ -34,7 +34,10 @@ TEST(ParseDomain, RefusesWhatWouldWrapOrIsNotDecimalDigits) {
   for (const std::string bad : {"233", "4294967301", "4294967296", "18446744073709551621", "-1",
                                 "+5", " 5", "5 ", "0x10", "1e2", "5.0", "", "five", "12a"}) {
     const std::string what = domain_error(bad, "WMR_DOMAIN");
-    ASSERT_FALSE(what.empty()) << "'" << bad << "' was taken";
+    if (what.empty()) {
+      ADD_FAILURE() << "'" << bad << "' was taken";
+      continue;
+    }
     EXPECT_NE(what.find("WMR_DOMAIN = '" + bad + "'"), std::string::npos) << what;
     EXPECT_NE(what.find("0..232"), std::string::npos) << what;
   }

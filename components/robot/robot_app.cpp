@@ -328,7 +328,7 @@ class RobotApp {
         bus::SampleInfo info;
         while (wheel_cmd_.take(cmd, &info)) {
           core_.receive_command(cmd.seq, component::wheels_of(cmd), hardware_ ? mono_s() : sent_at);
-          if (cmd.seq == k && r.delivered_at_s && !answered) {
+          if (cmd.seq == r.period && r.delivered_at_s && !answered) {
             answered = true;
             latency_us_.push_back(to_us(steady_clock::now() - sensed_at_));
             // Split by the command's source timestamp (CLOCK_REALTIME of the writer, this host):
@@ -358,8 +358,8 @@ class RobotApp {
         core_.end_period();
       }
       if (!served_from_ && core_.counters().accepted > 0) {
-        served_from_ = k;
-        ctx_.log->info("period {}: first command accepted (served)", k);
+        served_from_ = r.period;
+        ctx_.log->info("period {}: first command accepted (served)", r.period);
       }
       next += period;
       if (hardware_) continue;  // the next report sets the pace
@@ -370,8 +370,10 @@ class RobotApp {
       std::this_thread::sleep_until(next);
       wakeup_us_.push_back(to_us(steady_clock::now() - next));
     }
-    ctx_.log->info("real time: {} overruns, {} reports unanswered within half a period", overruns_,
-                   unanswered_);
+    ctx_.log->info(
+        "real time: {} overruns, {} reports unanswered within half a period, {} periods skipped "
+        "to follow the boards' clock",
+        overruns_, unanswered_, core_.periods_skipped());
     return 0;
   }
 
@@ -416,6 +418,7 @@ class RobotApp {
     if (ctx_.options.mode == component::Mode::kRealtime) {
       j["period_s"] = core_.config().period_s;
       j["overruns"] = overruns_;
+      j["periods_skipped"] = core_.periods_skipped();
       j["unanswered"] = unanswered_;
       j["unanswered_once_served"] = unanswered_served_;
       j["served_from_period"] = served_from_ ? nlohmann::json(*served_from_) : nlohmann::json();

@@ -99,6 +99,18 @@ RobotCore::Report RobotCore::begin_period(std::optional<double> now_s) {
   const double t = now_s.value_or(time_s());
   hand_over_s_ = t;
   if (auto d = driver_->read(period_, t)) {
+    if (last_report_) {
+      // The boards' clock: this report is n periods after the previous one.
+      constexpr long kMaxCatchUp = 40;  // 2 s at 20 Hz: more is a jump of the boards' clock
+      const long n = std::lround((d->sample.stamp_s - last_report_->stamp_s) / config_.period_s);
+      const long ahead = static_cast<long>(last_report_->period) + n - static_cast<long>(period_);
+      if (ahead > 0 && ahead <= kMaxCatchUp) {
+        period_ += static_cast<std::uint32_t>(ahead);
+        skipped_ += static_cast<std::uint64_t>(ahead);
+        r.period = period_;
+      }
+    }
+    last_report_ = LastReport{period_, d->sample.stamp_s};
     r.sample = d->sample;
     r.delivered_at_s = d->delivered_at_s;
     hand_over_s_ = d->delivered_at_s;

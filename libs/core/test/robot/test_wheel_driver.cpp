@@ -22,11 +22,15 @@ class RecordingDriver final : public WheelDriver {
   };
   std::vector<Write>* writes = nullptr;
   bool deliver = true;
+  std::vector<double> stamps;  ///< the boards' stamp of each report (empty: k·T_s)
+  std::size_t reads = 0;
   [[nodiscard]] std::string_view name() const override { return "recording"; }
   std::optional<DriverReport> read(std::uint32_t period, double t_s) override {
     if (!deliver) return std::nullopt;
     DriverReport r;
     r.sample.seq = period;
+    r.sample.stamp_s = reads < stamps.size() ? stamps[reads] : 0.05 * period;
+    ++reads;
     r.delivered_at_s = t_s + 0.01;
     return r;
   }
@@ -82,6 +86,25 @@ TEST(RobotCoreDriver, TheWatchdogSendsAStopAfterThreeSilentPeriods) {
   EXPECT_EQ(writes[4].wheels, WheelSpeeds{});
   EXPECT_EQ(core.counters().watchdog_stops, 2u);
   EXPECT_THROW((void)core.emulator(), std::logic_error) << "real hardware has no ground truth";
+}
+
+TEST(RobotCoreDriver, APeriodTheCallerMissedIsSkippedToFollowTheBoardsClock) {
+  std::vector<RecordingDriver::Write> writes;
+  auto d = std::make_unique<RecordingDriver>();
+  d->writes = &writes;
+  d->stamps = {10.00, 10.05, 10.20, 10.25};  // the caller missed the boards' 10.10 and 10.15
+  RobotCore core(std::move(d), config());
+  std::vector<std::uint32_t> periods;
+  for (int i = 0; i < 4; ++i) {
+    const auto r = core.begin_period(1.0 + i);
+    periods.push_back(r.period);
+    core.receive_command(r.period, {1.0, 1.0}, 1.0 + i);
+    core.end_period(1.0 + i);
+  }
+  EXPECT_EQ(periods, (std::vector<std::uint32_t>{0, 1, 4, 5}));
+  EXPECT_EQ(core.periods_skipped(), 2u);
+  EXPECT_EQ(core.counters().accepted, 4u) << "the answer to the skipped-to period is fresh";
+  EXPECT_EQ(writes.size(), 4u) << "no frames for the skipped periods";
 }
 
 TEST(WheelBoard, ItsOwnWatchdogStopsTheWheelsWhenFramesStop) {

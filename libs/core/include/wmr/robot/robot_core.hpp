@@ -86,6 +86,12 @@ class RobotCore {
   };
   /// `now_s`: the driver's time base (default: the period's time k·T_s, as the emulator runs;
   /// a hardware driver is given the caller's monotonic clock).
+  /// The boards' clock sets the period: a report stamped n periods after the previous report
+  /// belongs to that report's period + n. When the caller fell behind (the boards latched
+  /// reports it never read, e.g. the process was descheduled), the periods in between are
+  /// skipped — no frame is sent for them, the watchdog counts them, periods_skipped() too — so the
+  /// system's period number k keeps naming the same instant as the boards' (the emulator's
+  /// stamps are k·T_s: it never skips).
   Report begin_period(std::optional<double> now_s = std::nullopt);
 
   /// The server's command answering report `seq`, received at `sent_at_s`: judged by the guard
@@ -110,6 +116,8 @@ class RobotCore {
   [[nodiscard]] WheelDriver& driver() { return *driver_; }
   [[nodiscard]] const GuardCounters& counters() const { return counters_; }
   [[nodiscard]] std::uint64_t frames_lost() const;
+  /// Periods skipped to follow the boards' clock (see begin_period()).
+  [[nodiscard]] std::uint64_t periods_skipped() const { return skipped_; }
   /// True when the watchdog stopped the wheels in the last period.
   [[nodiscard]] bool watchdog_stopped() const { return watchdog_stopped_; }
   [[nodiscard]] const RobotCoreConfig& config() const { return config_; }
@@ -127,6 +135,12 @@ class RobotCore {
   bool commanded_ = false;                  ///< a command was handed over this period
   bool watchdog_stopped_ = false;
   double hand_over_s_ = 0.0;  ///< when this period's report reached the server
+  struct LastReport {
+    std::uint32_t period = 0;
+    double stamp_s = 0.0;
+  };
+  std::optional<LastReport> last_report_;
+  std::uint64_t skipped_ = 0;
 };
 
 }  // namespace wmr::robot

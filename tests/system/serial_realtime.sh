@@ -117,9 +117,11 @@ check(down, "no robot_status says link down")
 check("board.tty" in down[0]["link_reason"] and "hung up" in down[0]["link_reason"],
       "link_reason does not name the device and the hang-up: %s" % down[0])
 print("robot_status:", down[0]["link_reason"])
-last = rows[-1]
-check(last["link_state"] == "0" and int(last["reconnects"]) >= 1 and int(last["link_downs"]) >= 1,
-      "the last robot_status is not up again after a reconnect: %s" % last)
+# Up again after the reconnect (the last status may say down again: at the end the launcher may
+# stop the board before the robot).
+first_down = rows.index(down[0])
+up = [r for r in rows[first_down:] if r["link_state"] == "0" and int(r["reconnects"]) >= 1]
+check(up, "no robot_status after the unplug says up again after a reconnect: %s" % rows[-1])
 run = json.load(open(sys.argv[3]))
 check(run["ok"] and run["steps"][-1]["ended_by"] == "terminal_bounds",
       "the task did not reach its goal: %s" % run["steps"])

@@ -226,6 +226,12 @@ class RobotApp {
                                     core_.driver().name(), options_.device, core_.counters(), st));
   }
 
+  /// The driver's time base: a hardware driver's is the monotonic clock; the emulator's is the
+  /// period's time k·T_s (nullopt: RobotCore's default).
+  [[nodiscard]] std::optional<double> driver_now() const {
+    return hardware_ ? std::optional<double>(mono_s()) : std::nullopt;
+  }
+
   /// A hardware driver: the next report from the boards, waiting at most until `until`.
   bool wait_for_report(steady_clock::time_point until) {
     robot::WheelDriver& d = core_.driver();
@@ -259,8 +265,7 @@ class RobotApp {
           return 1;
         }
       }
-      const robot::RobotCore::Report r =
-          hardware_ ? core_.begin_period(mono_s()) : core_.begin_period();
+      const robot::RobotCore::Report r = core_.begin_period(driver_now());
       publish_period(r);
       if (r.delivered_at_s) {
         // Wait for wheel_cmd{k}; older ones (should not happen) are dropped.
@@ -283,14 +288,10 @@ class RobotApp {
           }
           wheel_cmd_.wait(kPoll);
         }
-        core_.receive_command(k, component::wheels_of(cmd),
-                              hardware_ ? mono_s() : *r.delivered_at_s);
+        core_.receive_command(r.period, component::wheels_of(cmd),
+                              driver_now().value_or(*r.delivered_at_s));
       }
-      if (hardware_) {
-        core_.end_period(mono_s());
-      } else {
-        core_.end_period();
-      }
+      core_.end_period(driver_now());
     }
     return 0;
   }
@@ -316,8 +317,7 @@ class RobotApp {
         next = steady_clock::now();
         if (!got && component::stop_requested()) break;
       }
-      const robot::RobotCore::Report r =
-          hardware_ ? core_.begin_period(mono_s()) : core_.begin_period();
+      const robot::RobotCore::Report r = core_.begin_period(driver_now());
       publish_period(r);
       // Every command that arrives within half a period goes to the core (the guard judges each
       // as it comes); the wait ends as soon as the answer to this report is in.
@@ -327,7 +327,7 @@ class RobotApp {
       while (!answered) {
         bus::SampleInfo info;
         while (wheel_cmd_.take(cmd, &info)) {
-          core_.receive_command(cmd.seq, component::wheels_of(cmd), hardware_ ? mono_s() : sent_at);
+          core_.receive_command(cmd.seq, component::wheels_of(cmd), driver_now().value_or(sent_at));
           if (cmd.seq == r.period && r.delivered_at_s && !answered) {
             answered = true;
             latency_us_.push_back(to_us(steady_clock::now() - sensed_at_));
@@ -352,11 +352,7 @@ class RobotApp {
         ++unanswered_;
         if (served_from_) ++unanswered_served_;
       }
-      if (hardware_) {
-        core_.end_period(mono_s());
-      } else {
-        core_.end_period();
-      }
+      core_.end_period(driver_now());
       if (!served_from_ && core_.counters().accepted > 0) {
         served_from_ = r.period;
         ctx_.log->info("period {}: first command accepted (served)", r.period);

@@ -144,6 +144,21 @@ std::map<std::uint64_t, wmr::Pose2> board_truth(const fs::path& trace, const wmr
   return out;
 }
 
+/// Where a run's truth columns come from: the recorded ground truth (the emulator); for a serial
+/// run, which has none on the bus, the board's trace `trace` in lockstep (its period k is the
+/// system's), the estimate in real time (the board's periods are its own).
+wmr::run::TruthSource truth_source(const Options& o, const wmr::task::Plan& plan,
+                                   const fs::path& trace) {
+  wmr::run::TruthSource t;
+  if (o.driver != "serial") return t;
+  if (o.mode == "lockstep") {
+    t.by_period = board_truth(trace, plan.initial_pose);
+  } else {
+    t.estimate = true;
+  }
+  return t;
+}
+
 int run(Options& o) {
   // Everything is checked before anything starts.
   wmr::task::Plan plan;
@@ -191,20 +206,9 @@ int run(Options& o) {
   }
   if (!o.from_recording.empty()) {
     // Report a recording again (the options must be those of its run: profile, seed, --set).
-    // A serial run's truth: the board's trace kept beside the recording (lockstep), else none.
-    std::map<std::uint64_t, wmr::Pose2> board;
-    wmr::run::TruthSource truth;
-    if (o.driver == "serial") {
-      if (o.mode == "lockstep") {
-        board = board_truth(fs::path(o.from_recording).replace_extension(".board.jsonl"),
-                            plan.initial_pose);
-        truth.by_period = &board;
-      } else {
-        truth.estimate = true;
-      }
-    }
-    auto rebuilt =
-        wmr::run::rebuild(o.from_recording, o.robot, plan, config, o.mode == "lockstep", truth);
+    auto rebuilt = wmr::run::rebuild(
+        o.from_recording, o.robot, plan, config, o.mode == "lockstep",
+        truth_source(o, plan, fs::path(o.from_recording).replace_extension(".board.jsonl")));
     for (const auto& w : rebuilt.warnings) std::cerr << "wmr run: warning: " << w << "\n";
     const auto& r = rebuilt.result;
     std::cout << (o.json ? wmr::report::to_json(r).dump(2) + "\n" : wmr::report::table({r}));
@@ -267,19 +271,8 @@ int run(Options& o) {
               << (rc == wmr::launch::kComponentDied ? " (a component died)" : "") << "\n";
     return rc;
   }
-  // A serial run has no ground truth on the bus: in lockstep the board's trace gives it period
-  // by period; in real time the board's periods are its own, and the estimate stands in.
-  std::map<std::uint64_t, wmr::Pose2> board;
-  wmr::run::TruthSource truth;
-  if (o.driver == "serial") {
-    if (o.mode == "lockstep") {
-      board = board_truth(rec_dir / "board.jsonl", plan.initial_pose);
-      truth.by_period = &board;
-    } else {
-      truth.estimate = true;
-    }
-  }
-  auto rebuilt = wmr::run::rebuild(recording, o.robot, plan, config, o.mode == "lockstep", truth);
+  auto rebuilt = wmr::run::rebuild(recording, o.robot, plan, config, o.mode == "lockstep",
+                                   truth_source(o, plan, rec_dir / "board.jsonl"));
   for (const auto& w : rebuilt.warnings) std::cerr << "wmr run: warning: " << w << "\n";
   const auto& r = rebuilt.result;
   std::cout << (o.json ? wmr::report::to_json(r).dump(2) + "\n" : wmr::report::table({r}));

@@ -39,7 +39,7 @@ std::map<std::uint64_t, T> by_seq(const std::vector<telemetry::Stamped<T>>& v) {
 }  // namespace
 
 Rebuilt rebuild(const fs::path& file, const std::string& robot, const task::Plan& plan,
-                const sim::RunConfig& config, bool strict, TruthSource truth_source) {
+                const sim::RunConfig& config, bool strict, const TruthSource& truth_source) {
   Rebuilt out;
   std::map<std::string, std::uint64_t> skipped;  // lenient: periods without a sample, by topic
   const double ts = config.period_s;
@@ -47,7 +47,7 @@ Rebuilt rebuild(const fs::path& file, const std::string& robot, const task::Plan
   const auto tasks = rec.read<bus::Task>(robot, "task");
   const auto statuses = rec.read<bus::TaskStatus>(robot, "task_status");
   std::map<std::uint64_t, Pose2> truth;
-  if (truth_source.by_period != nullptr) {
+  if (truth_source.by_period) {
     truth = *truth_source.by_period;
   } else if (!truth_source.estimate) {
     for (const auto& [k, m] : by_seq(rec.read<bus::GroundTruth>(robot, "ground_truth")))

@@ -13,6 +13,7 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,10 +40,10 @@ struct Rebuilt {
 /// `estimate`, the odometry's pose (said in `warnings`). Default: the recorded ground_truth.
 /// @throws std::runtime_error when the recording, a topic or (strict) a sample is missing.
 struct TruthSource {
-  const std::map<std::uint64_t, Pose2>* by_period = nullptr;
+  std::optional<std::map<std::uint64_t, Pose2>> by_period;
   bool estimate = false;
 };
 Rebuilt rebuild(const std::filesystem::path& file, const std::string& robot, const task::Plan& plan,
-                const sim::RunConfig& config, bool strict = true, TruthSource truth = {});
+                const sim::RunConfig& config, bool strict = true, const TruthSource& truth = {});
 
 }  // namespace wmr::run

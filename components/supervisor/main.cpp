@@ -3,6 +3,8 @@
 //   wmr-supervisor TASK_FILE [--task-id N] [--end-delay-s 0.2] [--linger-s 0.3]
 //                  [--wall-timeout-s 0] [common options]
 //
+// With --expect (or $WMR_EXPECT, which the launcher sets), it first waits until every other
+// component's participant ("component@host") is discovered, at most --discovery-timeout-s.
 // In: <robot>/task_status (QoS command). Out: <robot>/task (QoS command, transient local), and
 // each step's end again on <robot>/task_status with source "supervisor" (a recorder gets it even
 // when the controller exits at once).
@@ -16,6 +18,7 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <optional>
 #include <thread>
@@ -39,6 +42,8 @@ struct Options {
   double linger_s = 0.3;
   double end_delay_s = 0.2;
   double wall_timeout_s = 0.0;
+  std::vector<std::string> expect;  ///< --expect / $WMR_EXPECT: participants "component@host"
+  double discovery_timeout_s = 30.0;
 };
 
 std::string kind_of(const wmr::task::PlanStep& s) {
@@ -57,6 +62,37 @@ std::string fixed(double v, int digits = 2) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", digits, v);
   return buf;
+}
+
+/// Waits until every expected component's participant has been discovered (a multi-host
+/// deployment starts its hosts' parts independently). False: time-out or interrupted (logged).
+bool wait_for_components(const wmr::component::Context& ctx, const Options& o) {
+  const auto start = SteadyClock::now();
+  std::vector<std::string> expected;
+  for (const auto& e : o.expect) {
+    if (e != ctx.options.participant_name) expected.push_back(e);
+  }
+  ctx.log->info("waiting for {} components: {}", expected.size(),
+                wmr::supervisor::describe_components(expected));
+  for (;;) {
+    const auto missing =
+        wmr::supervisor::missing_components(expected, ctx.participant->remote_participants());
+    const double waited = std::chrono::duration<double>(SteadyClock::now() - start).count();
+    if (missing.empty()) {
+      ctx.log->info("all {} components discovered after {} s", expected.size(), fixed(waited, 3));
+      return true;
+    }
+    if (waited > o.discovery_timeout_s || wmr::component::stop_requested()) {
+      ctx.log->error(
+          "{} after {} s: {} of {} components not discovered: {} (is each host's part running, "
+          "and can its host reach the others' addresses?)",
+          wmr::component::stop_requested() ? "interrupted" : "discovery timed out",
+          fixed(waited, 1), missing.size(), expected.size(),
+          wmr::supervisor::describe_components(missing));
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
 }
 
 int supervise(wmr::component::Context& ctx, Options& o) {
@@ -92,6 +128,7 @@ int supervise(wmr::component::Context& ctx, Options& o) {
     }
   };
 
+  if (!o.expect.empty() && !wait_for_components(ctx, o)) return 1;
   ctx.log->info("task '{}' from {}: {} steps, task id {}", plan.name, o.task_file, n, o.task_id);
   const auto wall_start = SteadyClock::now();
   std::vector<std::uint32_t> starts{0};
@@ -194,6 +231,17 @@ int main(int argc, char** argv) {
             ->capture_default_str();
         app.add_option("--end-delay-s", o.end_delay_s,
                        "wait this long after the last step's end before the idle task")
+            ->capture_default_str();
+        if (const char* env = std::getenv("WMR_EXPECT"); env != nullptr) {
+          o.expect = wmr::component::split_list(env);
+        }
+        app.add_option("--expect", o.expect,
+                       "COMPONENT@HOST: a participant to discover before the task starts "
+                       "(repeatable; default $WMR_EXPECT, comma-separated, set by the launcher)");
+        app.add_option("--discovery-timeout-s", o.discovery_timeout_s,
+                       "give up (exit 1, naming the missing) when the expected components are "
+                       "not all discovered after this long")
+            ->check(CLI::Range(0.0, 3600.0))
             ->capture_default_str();
         app.add_option("--wall-timeout-s", o.wall_timeout_s,
                        "give up after this long (wall clock; 0: never)")

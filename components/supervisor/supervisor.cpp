@@ -1,5 +1,7 @@
 #include "supervisor.hpp"
 
+#include <algorithm>
+
 #include <stdexcept>
 
 #include "wmr/component/convert.hpp"
@@ -69,6 +71,30 @@ std::optional<bus::Task> Sequencer::on_report(const StepReport& r) {
   }
   ++current_;
   return step_task(current_, next_start);
+}
+
+std::vector<std::string> missing_components(const std::vector<std::string>& expected,
+                                            std::vector<std::string> seen) {
+  std::vector<std::string> missing;
+  for (const auto& e : expected) {
+    const auto it = std::find(seen.begin(), seen.end(), e);
+    if (it == seen.end()) {
+      missing.push_back(e);
+    } else {
+      seen.erase(it);  // one participant answers for one expected component
+    }
+  }
+  return missing;
+}
+
+std::string describe_components(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) {
+    if (!out.empty()) out += ", ";
+    const auto at = n.rfind('@');
+    out += at == std::string::npos ? n : n.substr(0, at) + " (on host " + n.substr(at + 1) + ")";
+  }
+  return out;
 }
 
 }  // namespace wmr::supervisor

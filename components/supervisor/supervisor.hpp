@@ -65,4 +65,12 @@ class Sequencer {
   std::vector<StepReport> reports_;
 };
 
+/// The expected components (participant names "component@host", a name once per participant)
+/// that `seen` (the remote participants discovered) does not hold, in the order expected.
+std::vector<std::string> missing_components(const std::vector<std::string>& expected,
+                                            std::vector<std::string> seen);
+
+/// "controller (on host desk), robot (on host robot_pc)" for names "component@host".
+std::string describe_components(const std::vector<std::string>& names);
+
 }  // namespace wmr::supervisor

@@ -89,4 +89,18 @@ TEST(Supervisor, RunningStatusIsNoEnd) {
   EXPECT_FALSE(wmr::supervisor::to_report(st));
 }
 
+TEST(Supervisor, MissingComponentsAreNamedWithTheirHosts) {
+  const std::vector<std::string> expected{"robot@robot_pc", "controller@desk", "recorder@desk"};
+  EXPECT_TRUE(wmr::supervisor::missing_components(
+                  expected, {"recorder@desk", "robot@robot_pc", "controller@desk", "other@x"})
+                  .empty());
+  const auto missing =
+      wmr::supervisor::missing_components(expected, {"controller@desk", "robot@desk"});
+  EXPECT_EQ(missing, (std::vector<std::string>{"robot@robot_pc", "recorder@desk"}));
+  EXPECT_EQ(wmr::supervisor::describe_components(missing),
+            "robot (on host robot_pc), recorder (on host desk)");
+  // Two robots of one name need two participants.
+  EXPECT_EQ(wmr::supervisor::missing_components({"robot@a", "robot@a"}, {"robot@a"}).size(), 1u);
+}
+
 }  // namespace

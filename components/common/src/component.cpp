@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -22,6 +23,11 @@ std::atomic<bool> g_stop{false};
 
 extern "C" void on_signal(int /*signal*/) {
   g_stop.store(true);
+}
+
+std::string env_or(const char* name, std::string fallback) {
+  const char* v = std::getenv(name);
+  return v != nullptr && *v != '\0' ? std::string(v) : fallback;
 }
 
 std::uint32_t default_domain() {
@@ -48,6 +54,20 @@ std::uint32_t parse_domain(std::string_view text, std::string_view what) {
   return value;
 }
 
+std::vector<std::string> split_list(std::string_view text) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const auto end = std::min(text.find(',', start), text.size());
+    auto item = text.substr(start, end - start);
+    while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
+    while (!item.empty() && item.back() == ' ') item.remove_suffix(1);
+    if (!item.empty()) out.emplace_back(item);
+    start = end + 1;
+  }
+  return out;
+}
+
 void check_log_level(std::string_view level) {
   for (const auto l : kLogLevels) {
     if (l == level) return;
@@ -72,11 +92,15 @@ void add_common_options(CLI::App& app, CommonOptions& o, bool multi_robot) {
   app.add_option_function<std::string>(
       "--domain", [&o](const std::string& s) { o.domain = parse_domain(s, "--domain"); },
       "DDS domain id 0.." + std::to_string(bus::kMaxDomainId) + " (default $WMR_DOMAIN, else 0)");
+  o.dds_profile = env_or("WMR_DDS_PROFILE", "");
+  o.allowed_addresses = split_list(env_or("WMR_DDS_ALLOW", ""));
   app.add_option("--dds-profile", o.dds_profile,
-                 "vendor participant profile file (default: loopback only)");
+                 "vendor participant profile file (default $WMR_DDS_PROFILE, else loopback "
+                 "only)");
   app.add_option("--qos-file", o.qos_file, "endpoint QoS profiles file (default: deploy/qos)");
-  app.add_flag("--allow-non-loopback", o.allow_non_loopback,
-               "accept a DDS profile that uses other interfaces than loopback");
+  app.add_option("--allow-address", o.allowed_addresses,
+                 "an IPv4 address the DDS profile may use besides loopback (repeatable; default "
+                 "$WMR_DDS_ALLOW, comma-separated)");
   app.add_option_function<std::string>(
          "--mode",
          [&o](const std::string& s) {
@@ -142,10 +166,10 @@ std::shared_ptr<bus::Participant> make_participant(const CommonOptions& o, std::
   bus::ParticipantOptions p;
   p.backend = o.backend;
   p.domain_id = o.domain;
-  p.name = "wmr-" + std::string(name);
+  p.name = o.participant_name.empty() ? "wmr-" + std::string(name) : o.participant_name;
   p.dds_profile_file = o.dds_profile;  // empty: the loopback-only default of libs/bus
   p.qos_file = o.qos_file;
-  p.allow_non_loopback = o.allow_non_loopback;
+  p.allowed_addresses = o.allowed_addresses;
   return bus::make_participant(p);
 }
 
@@ -171,6 +195,9 @@ int run_main(std::string_view component, int argc, char** argv,
   CLI::App app{"wmr-" + name + ": a process of the wmr system (docs/COMPONENTS.md)", "wmr-" + name};
   Context ctx;
   ctx.component = name;
+  if (const std::string c = env_or("WMR_COMPONENT", ""); !c.empty()) {
+    ctx.options.participant_name = c + "@" + env_or("WMR_HOST", "local");
+  }
   try {
     ctx.options.domain = default_domain();
   } catch (const std::exception& e) {

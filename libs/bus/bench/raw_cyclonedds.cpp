@@ -18,7 +18,7 @@ class RawCyclonedds final : public Endpoint {
   RawCyclonedds(Role role, const EndpointSpec& spec) : domain_id_(spec.domain) {
     const std::string path = deploy_dir() + "/dds/cyclonedds_loopback.xml";
     const std::string xml = internal::read_file(path, "DDS profile file");
-    if (!internal::cyclonedds_loopback_violations(xml, path).empty()) {
+    if (!internal::cyclonedds_address_violations(xml, path).empty()) {
       throw std::runtime_error("raw cyclonedds: " + path + " is not loopback-only");
     }
     domain_ = dds_create_domain(spec.domain, xml.c_str());

@@ -31,7 +31,7 @@ class RawFastdds final : public Endpoint {
     dds::DomainParticipantQos pq;
     const std::string profile = spec.transport == "udp" ? "lo_udp" : "lo_shm_udp";
     if (factory->get_participant_qos_from_profile(profile, pq) != ReturnCode_t::RETCODE_OK ||
-        !fastdds::loopback_violations(pq).empty()) {
+        !fastdds::address_violations(pq).empty()) {
       throw std::runtime_error("raw fastdds: profile " + profile + " missing or not loopback");
     }
     participant_ = factory->create_participant(static_cast<dds::DomainId_t>(spec.domain), pq);

@@ -1,6 +1,6 @@
 #pragma once
 /// @file Internals shared by the backends (not installed, not for components): resolved options,
-/// profile files, the loopback guard's address rules, status counters.
+/// profile files, the address guard's rules, status counters.
 
 #include <atomic>
 #include <chrono>
@@ -25,7 +25,7 @@ struct ResolvedOptions {
   bool default_dds_profile = true;  ///< dds_profile_file is the loopback default
   std::string participant_profile;
   std::string qos_file;  ///< path, exists
-  bool allow_non_loopback = false;
+  std::vector<std::string> allowed_addresses;  ///< beyond loopback (ParticipantOptions)
 };
 
 /// Fills the defaults of `options` for `backend` (already resolved).
@@ -47,14 +47,51 @@ std::vector<std::string> fastdds_endpoint_profile_names(const std::string& text,
 /// True for an IPv4 address in 127.0.0.0/8, "::1", "localhost" or the interface name "lo".
 bool is_loopback(std::string_view address_or_interface) noexcept;
 
-/// The loopback problems of a Cyclone DDS XML configuration (empty if loopback-only): no
-/// NetworkInterface (Cyclone would pick one), one that is not lo/127.x, multicast allowed, a
-/// peer that is not loopback. @throws std::invalid_argument if the XML is malformed.
-std::vector<std::string> cyclonedds_loopback_violations(const std::string& xml_text,
-                                                        const std::string& path);
+/// An IPv4 address of a network interface of this machine (in this network namespace).
+struct LocalAddress {
+  std::string interface;
+  std::string address;
+};
+/// The IPv4 addresses of this machine's interfaces (getifaddrs).
+std::vector<LocalAddress> local_addresses();
 
-/// Throws the guard's error for `violations` unless allowed; no-op if empty.
-void enforce_loopback(const std::vector<std::string>& violations, const ResolvedOptions& options);
+/// The address guard's rules (docs/BUS.md, "The address guard"). Loopback is always allowed,
+/// the addresses of `allowed` besides (a multi-host deployment's hosts). A wildcard (0.0.0.0,
+/// ::) or a multicast address is never allowed. An address a participant binds to (an
+/// interface, a unicast locator) must also be one of this machine's (`local`). Each check returns
+/// "" when the address may be used, else why not.
+class AddressPolicy {
+ public:
+  /// Loopback only.
+  AddressPolicy() = default;
+  AddressPolicy(std::vector<std::string> allowed, std::vector<LocalAddress> local);
+  /// For this machine: local_addresses().
+  static AddressPolicy for_this_machine(const std::vector<std::string>& allowed);
+
+  /// An address sent to (a peer, a discovery server).
+  [[nodiscard]] std::string check_peer(std::string_view address) const;
+  /// An address bound to (an interface whitelist entry, a unicast locator, Cyclone's interface).
+  [[nodiscard]] std::string check_bind(std::string_view address) const;
+  /// An interface given by name (Cyclone's NetworkInterface name="...").
+  [[nodiscard]] std::string check_interface(std::string_view name) const;
+  /// "loopback only" or "loopback, 10.77.0.1, 10.77.0.2".
+  [[nodiscard]] std::string allowed_text() const;
+
+ private:
+  std::vector<std::string> allowed_;
+  std::vector<LocalAddress> local_;
+};
+
+/// What a Cyclone DDS XML configuration breaks of `policy` (empty if nothing): no
+/// NetworkInterface (Cyclone would pick one), an interface or peer not allowed, multicast
+/// allowed. @throws std::invalid_argument if the XML is malformed.
+std::vector<std::string> cyclonedds_address_violations(const std::string& xml_text,
+                                                       const std::string& path,
+                                                       const AddressPolicy& policy = {});
+
+/// Throws the guard's error for `violations` (naming the file, the profile and what is allowed);
+/// no-op if empty.
+void enforce_addresses(const std::vector<std::string>& violations, const ResolvedOptions& options);
 
 /// "a, b, c".
 std::string join(const std::vector<std::string>& items, std::string_view sep = ", ");

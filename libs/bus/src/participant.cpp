@@ -1,12 +1,17 @@
-// The backend-neutral part of participant creation: backend choice, default files, the loopback
+// The backend-neutral part of participant creation: backend choice, default files, the address
 // guard's rules, and the factory that calls the backend compiled in.
 #include "wmr/bus/participant.hpp"
 
+#include <arpa/inet.h>
+#include <ifaddrs.h>
+#include <netinet/in.h>
 #include <tinyxml2.h>
 
 #include <cstdlib>
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -78,7 +83,14 @@ ResolvedOptions resolve_options(const ParticipantOptions& options, const std::st
   r.backend = backend;
   r.domain_id = options.domain_id;
   r.name = options.name.empty() ? std::string("wmr") : options.name;
-  r.allow_non_loopback = options.allow_non_loopback;
+  r.allowed_addresses = options.allowed_addresses;
+  for (const auto& a : r.allowed_addresses) {
+    in_addr parsed{};
+    if (::inet_pton(AF_INET, a.c_str(), &parsed) != 1) {
+      throw std::invalid_argument("allowed address '" + a +
+                                  "': expected an IPv4 address in dotted decimal (a.b.c.d)");
+    }
+  }
   r.participant_profile = options.participant_profile;
   const std::string dir = deploy_dir();
   if (options.dds_profile_file.empty()) {
@@ -178,8 +190,101 @@ std::string text_of(const tinyxml2::XMLElement* e) {
 }
 }  // namespace
 
-std::vector<std::string> cyclonedds_loopback_violations(const std::string& xml_text,
-                                                        const std::string& path) {
+namespace {
+
+std::optional<in_addr> ipv4(std::string_view a) {
+  in_addr out{};
+  const std::string s(a);
+  if (::inet_pton(AF_INET, s.c_str(), &out) != 1) return std::nullopt;
+  return out;
+}
+
+/// Why `a` can never be used ("" if it may): a wildcard, multicast, not an IPv4 address.
+std::string never_allowed(std::string_view a) {
+  if (a.empty() || a == "0.0.0.0" || a == "::" || a == "*") {
+    return "'" + std::string(a) + "' is a wildcard (it means every interface)";
+  }
+  if (is_loopback(a)) return "";
+  const auto v4 = ipv4(a);
+  if (!v4) {
+    return "'" + std::string(a) +
+           "' is not an IPv4 address (the guard resolves no names and allows IPv6 only as ::1)";
+  }
+  const auto first = ntohl(v4->s_addr) >> 24;
+  if (first >= 224 && first <= 239) return "'" + std::string(a) + "' is a multicast address";
+  if (first == 255) return "'" + std::string(a) + "' is a broadcast address";
+  return "";
+}
+
+}  // namespace
+
+std::vector<LocalAddress> local_addresses() {
+  std::vector<LocalAddress> out;
+  ifaddrs* list = nullptr;
+  if (::getifaddrs(&list) != 0) return out;
+  for (const ifaddrs* i = list; i != nullptr; i = i->ifa_next) {
+    if (i->ifa_addr == nullptr || i->ifa_addr->sa_family != AF_INET) continue;
+    char text[INET_ADDRSTRLEN] = {};
+    const auto* sin = reinterpret_cast<const sockaddr_in*>(i->ifa_addr);
+    if (::inet_ntop(AF_INET, &sin->sin_addr, text, sizeof text) == nullptr) continue;
+    out.push_back({i->ifa_name, text});
+  }
+  ::freeifaddrs(list);
+  return out;
+}
+
+AddressPolicy::AddressPolicy(std::vector<std::string> allowed, std::vector<LocalAddress> local)
+    : allowed_(std::move(allowed)), local_(std::move(local)) {}
+
+AddressPolicy AddressPolicy::for_this_machine(const std::vector<std::string>& allowed) {
+  return {allowed, allowed.empty() ? std::vector<LocalAddress>{} : local_addresses()};
+}
+
+std::string AddressPolicy::allowed_text() const {
+  if (allowed_.empty()) return "loopback only";
+  return "loopback, " + join(allowed_);
+}
+
+std::string AddressPolicy::check_peer(std::string_view a) const {
+  if (auto why = never_allowed(a); !why.empty()) return why;
+  if (is_loopback(a)) return "";
+  if (std::find(allowed_.begin(), allowed_.end(), a) != allowed_.end()) return "";
+  return "'" + std::string(a) + "' is not allowed (allowed: " + allowed_text() + ")";
+}
+
+std::string AddressPolicy::check_bind(std::string_view a) const {
+  if (auto why = check_peer(a); !why.empty()) return why;
+  if (is_loopback(a)) return "";
+  for (const auto& l : local_) {
+    if (l.address == a) return "";
+  }
+  std::vector<std::string> mine;
+  for (const auto& l : local_) mine.push_back(l.address + " (" + l.interface + ")");
+  return "'" + std::string(a) + "' is not an address of this machine (it has " +
+         (mine.empty() ? std::string("none") : join(mine)) + ")";
+}
+
+std::string AddressPolicy::check_interface(std::string_view name) const {
+  if (name == "lo") return "";
+  std::vector<std::string> found;
+  for (const auto& l : local_) {
+    if (l.interface == name) found.push_back(l.address);
+  }
+  if (found.empty()) {
+    if (allowed_.empty()) return "interface '" + std::string(name) + "' is not loopback";
+    return "no interface '" + std::string(name) + "' with an IPv4 address on this machine";
+  }
+  for (const auto& a : found) {
+    if (auto why = check_bind(a); !why.empty()) {
+      return "interface '" + std::string(name) + "' has " + a + ": " + why;
+    }
+  }
+  return "";
+}
+
+std::vector<std::string> cyclonedds_address_violations(const std::string& xml_text,
+                                                       const std::string& path,
+                                                       const AddressPolicy& policy) {
   check_xml_well_formed(xml_text, path, "Cyclone DDS configuration");
   tinyxml2::XMLDocument doc;
   doc.Parse(xml_text.data(), xml_text.size());
@@ -202,21 +307,15 @@ std::vector<std::string> cyclonedds_loopback_violations(const std::string& xml_t
       ++count;
       const char* name = ni->Attribute("name");
       const char* address = ni->Attribute("address");
-      const bool ok = (name != nullptr && is_loopback(name)) ||
-                      (name == nullptr && address != nullptr && is_loopback(address));
-      if (!ok) {
-        v.push_back("Domain " + id + ": NetworkInterface " +
-                    (name != nullptr ? "name=\"" + std::string(name) + "\""
-                                     : "address=\"" + std::string(address ? address : "") + "\"") +
-                    " is not loopback");
-      }
+      const std::string why = name != nullptr ? policy.check_interface(name)
+                                              : policy.check_bind(address ? address : "");
+      if (!why.empty()) v.push_back("Domain " + id + ": General/Interfaces/NetworkInterface: " + why);
     }
     if (const auto* legacy = child(general, "NetworkInterfaceAddress")) {
       ++count;
       const std::string a = text_of(legacy);
-      if (!is_loopback(a)) {
-        v.push_back("Domain " + id + ": NetworkInterfaceAddress '" + a + "' is not loopback");
-      }
+      const std::string why = ipv4(a) || a.empty() ? policy.check_bind(a) : policy.check_interface(a);
+      if (!why.empty()) v.push_back("Domain " + id + ": General/NetworkInterfaceAddress: " + why);
     }
     if (count == 0) {
       v.push_back("Domain " + id +
@@ -235,22 +334,26 @@ std::vector<std::string> cyclonedds_loopback_violations(const std::string& xml_t
       if (const auto colon = a.rfind(':'); colon != std::string::npos && a != "::1") {
         a = a.substr(0, colon);  // host:port
       }
-      if (!is_loopback(a)) {
-        v.push_back("Domain " + id + ": Discovery/Peers/Peer '" + a + "' is not loopback");
+      if (const auto why = policy.check_peer(a); !why.empty()) {
+        v.push_back("Domain " + id + ": Discovery/Peers/Peer: " + why);
       }
     }
   }
   return v;
 }
 
-void enforce_loopback(const std::vector<std::string>& violations, const ResolvedOptions& o) {
-  if (violations.empty() || o.allow_non_loopback) return;
+void enforce_addresses(const std::vector<std::string>& violations, const ResolvedOptions& o) {
+  if (violations.empty()) return;
+  const auto policy = AddressPolicy(o.allowed_addresses, {});
   throw std::invalid_argument(
       "DDS profile file '" + o.dds_profile_file + "'" +
       (o.participant_profile.empty() ? "" : " (profile '" + o.participant_profile + "')") +
-      " is not loopback-only: " + join(violations, "; ") +
-      ". DDS traffic stays on loopback unless the deployment asks otherwise: set "
-      "allow_non_loopback (--allow-non-loopback) in a deployment that crosses hosts");
+      " breaks the address guard: " + join(violations, "; ") + ". Allowed: " +
+      policy.allowed_text() +
+      (o.allowed_addresses.empty()
+           ? " (DDS stays on this machine unless a multi-host deployment names its hosts' "
+             "addresses: allowed_addresses, --allow-address, WMR_DDS_ALLOW; docs/DEPLOYMENT.md)"
+           : " (the addresses of the deployment's hosts)"));
 }
 
 std::string join(const std::vector<std::string>& items, std::string_view sep) {

@@ -67,13 +67,13 @@ TEST(CycloneddsConvert, BoundsAndEnumsAreChecked) {
 
 TEST(CycloneddsGuard, ShippedConfigIsLoopbackOnly) {
   const std::string path = deploy_dir() + "/dds/cyclonedds_loopback.xml";
-  EXPECT_EQ(internal::cyclonedds_loopback_violations(internal::read_file(path, "x"), path),
+  EXPECT_EQ(internal::cyclonedds_address_violations(internal::read_file(path, "x"), path),
             std::vector<std::string>{});
 }
 
 TEST(CycloneddsGuard, EachNonLoopbackSettingIsNamed) {
   const auto check = [](const std::string& xml, const std::string& expected) {
-    const auto v = internal::cyclonedds_loopback_violations(xml, "test.xml");
+    const auto v = internal::cyclonedds_address_violations(xml, "test.xml");
     EXPECT_NE(internal::join(v).find(expected), std::string::npos)
         << "expected '" << expected << "' in: " << internal::join(v);
   };
@@ -97,13 +97,13 @@ TEST(CycloneddsGuard, EachNonLoopbackSettingIsNamed) {
             "</CycloneDDS>",
         "10.0.0.2");
   check("<NotCyclone/>", "expected <CycloneDDS>");
-  EXPECT_TRUE(internal::cyclonedds_loopback_violations(
+  EXPECT_TRUE(internal::cyclonedds_address_violations(
                   "<CycloneDDS><Domain>" + ok_general +
                       "<Discovery><Peers><Peer address=\"127.0.0.1:7410\"/></Peers></Discovery>"
                       "</Domain></CycloneDDS>",
                   "t.xml")
                   .empty());
-  EXPECT_THROW(internal::cyclonedds_loopback_violations("<CycloneDDS><Domain>", "bad.xml"),
+  EXPECT_THROW(internal::cyclonedds_address_violations("<CycloneDDS><Domain>", "bad.xml"),
                std::invalid_argument);
 }
 

@@ -40,6 +40,7 @@ enum Domain : std::uint32_t {
   kInteropCycloneToFast = 82,
   kInteropRadio = 83,
   kInteropRobotStatus = 84,
+  kInteropParticipantNames = 85,
   // test_fastdds.cpp
   kFastFlowMeasured = 90,
   kFastFlowUnlimited = 91,

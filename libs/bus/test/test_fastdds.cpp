@@ -88,7 +88,7 @@ TEST(FastddsProfiles, QosFilesOfBothVendorsAgree) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantQos pqos;
   ASSERT_EQ(factory->get_participant_qos_from_profile("lo_udp", pqos), ReturnCode_t::RETCODE_OK);
-  ASSERT_TRUE(fastdds::loopback_violations(pqos).empty());
+  ASSERT_TRUE(fastdds::address_violations(pqos).empty());
   dds::DomainParticipant* p = factory->create_participant(kFastGuard, pqos);
   ASSERT_NE(p, nullptr);
   dds::Publisher* pub = p->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
@@ -122,23 +122,23 @@ TEST(FastddsGuard, LoopbackProfilesPassOthersAreExplained) {
   for (const char* name : {"lo_shm_udp", "lo_udp"}) {
     dds::DomainParticipantQos q;
     ASSERT_EQ(factory->get_participant_qos_from_profile(name, q), ReturnCode_t::RETCODE_OK);
-    EXPECT_EQ(fastdds::loopback_violations(q), std::vector<std::string>{}) << name;
+    EXPECT_EQ(fastdds::address_violations(q), std::vector<std::string>{}) << name;
   }
   dds::DomainParticipantQos q;
   ASSERT_EQ(factory->get_participant_qos_from_profile("lo_udp", q), ReturnCode_t::RETCODE_OK);
   // A UDP transport on every interface.
   auto open = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   q.transport().user_transports.push_back(open);
-  auto v = fastdds::loopback_violations(q);
+  auto v = fastdds::address_violations(q);
   ASSERT_EQ(v.size(), 1u);
   EXPECT_NE(v[0].find("without interfaceWhiteList"), std::string::npos) << v[0];
   open->interfaceWhiteList.emplace_back("192.168.1.10");
-  v = fastdds::loopback_violations(q);
+  v = fastdds::address_violations(q);
   ASSERT_EQ(v.size(), 1u);
   EXPECT_NE(v[0].find("192.168.1.10"), std::string::npos) << v[0];
   // Builtin transports, and the default (multicast) discovery.
   dds::DomainParticipantQos d;
-  v = fastdds::loopback_violations(d);
+  v = fastdds::address_violations(d);
   EXPECT_GE(v.size(), 2u);
   EXPECT_NE(internal::join(v).find("useBuiltinTransports"), std::string::npos);
 }

@@ -3,6 +3,8 @@
 // one-sided) and compared field by field.
 #include <gtest/gtest.h>
 
+#include <thread>
+
 #include "test_support.hpp"
 
 namespace wmr::bus::test {
@@ -54,6 +56,33 @@ TEST(Interop, CycloneddsWriterToFastddsReaderEveryType) {
   auto fast = make_participant(options(kInteropCycloneToFast, "fastdds"));
   auto cyclone = make_participant(options(kInteropCycloneToFast, "cyclonedds"));
   every_type(*cyclone, *fast, qos::kCommand);
+}
+
+TEST(Interop, ParticipantNamesAreSeenAcrossVendors) {
+  // The supervisor waits for every component of a deployment by these names.
+  auto fo = options(kInteropParticipantNames, "fastdds");
+  fo.name = "controller@desk";
+  auto co = options(kInteropParticipantNames, "cyclonedds");
+  co.name = "robot@robot_pc";
+  auto fast = make_participant(fo);
+  auto cyclone = make_participant(co);
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  std::vector<std::string> seen_by_fast;
+  std::vector<std::string> seen_by_cyclone;
+  while (std::chrono::steady_clock::now() < deadline) {
+    seen_by_fast = fast->remote_participants();
+    seen_by_cyclone = cyclone->remote_participants();
+    if (!seen_by_fast.empty() && !seen_by_cyclone.empty()) break;
+    std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_EQ(seen_by_fast, std::vector<std::string>{"robot@robot_pc"});
+  EXPECT_EQ(seen_by_cyclone, std::vector<std::string>{"controller@desk"});
+  fast.reset();  // gone: no longer listed
+  const auto gone_by = std::chrono::steady_clock::now() + 5s;
+  while (!cyclone->remote_participants().empty() && std::chrono::steady_clock::now() < gone_by) {
+    std::this_thread::sleep_for(10ms);
+  }
+  EXPECT_EQ(cyclone->remote_participants(), std::vector<std::string>{});
 }
 
 TEST(Interop, RadioProfileBothWays) {

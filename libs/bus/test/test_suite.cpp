@@ -432,11 +432,83 @@ TEST(BusErrors, NonLoopbackProfileIsRefused) {
     FAIL() << "a non-loopback profile was accepted";
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("not loopback-only"), std::string::npos) << what;
-    EXPECT_NE(what.find("allow_non_loopback"), std::string::npos) << what;
+    EXPECT_NE(what.find("breaks the address guard"), std::string::npos) << what;
+    EXPECT_NE(what.find("Allowed: loopback only"), std::string::npos) << what;
     EXPECT_NE(what.find(fast ? "useBuiltinTransports" : "AllowMulticast"), std::string::npos)
         << what;
   }
+}
+
+TEST(BusErrors, AllowListRefusesForeignInterfaceWildcardAndMulticast) {
+  // A multi-host deployment allows its hosts' addresses; still never an interface this machine
+  // does not have, a wildcard, or multicast. Refused before any socket is opened.
+  const bool fast = backend_under_test() == "fastdds";
+  // Fast DDS keeps profiles by name for the whole process: one name per case.
+  int n = 0;
+  const auto fast_xml = [&n](const std::string& bind, const std::string& peer,
+                             const std::string& extra) {
+    const std::string name = "allow_case_" + std::to_string(n++);
+    return "<dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\"><profiles>"
+           "<transport_descriptors><transport_descriptor><transport_id>u</transport_id>"
+           "<type>UDPv4</type><interfaceWhiteList><address>" +
+           bind +
+           "</address></interfaceWhiteList></transport_descriptor></transport_descriptors>"
+           "<participant profile_name=\"" +
+           name + "\"><rtps><useBuiltinTransports>false"
+           "</useBuiltinTransports><userTransports><transport_id>u</transport_id></userTransports>"
+           "<builtin><metatrafficUnicastLocatorList><locator><udpv4><address>" +
+           bind + "</address></udpv4></locator></metatrafficUnicastLocatorList>" + extra +
+           "<initialPeersList><locator><udpv4><address>" + peer +
+           "</address></udpv4></locator></initialPeersList></builtin></rtps></participant>"
+           "</profiles></dds>";
+  };
+  const auto cyclone_xml = [](const std::string& bind, const std::string& peer,
+                              const std::string& multicast) {
+    return "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface address=\"" +
+           bind + "\"/></Interfaces><AllowMulticast>" + multicast +
+           "</AllowMulticast></General><Discovery><Peers><Peer address=\"" + peer +
+           "\"/></Peers></Discovery></Domain></CycloneDDS>";
+  };
+  struct Case {
+    std::string xml;
+    std::string expected;
+  };
+  const std::string mcast =
+      "<metatrafficMulticastLocatorList><locator><udpv4><address>239.255.0.1</address></udpv4>"
+      "</locator></metatrafficMulticastLocatorList>";
+  const std::vector<Case> cases =
+      fast ? std::vector<Case>{{fast_xml("10.99.0.1", "127.0.0.1", ""),
+                                "'10.99.0.1' is not an address of this machine"},
+                               {fast_xml("127.0.0.1", "0.0.0.0", ""), "wildcard"},
+                               {fast_xml("127.0.0.1", "127.0.0.1", mcast), "multicast"},
+                               {fast_xml("127.0.0.1", "10.99.0.7", ""), "'10.99.0.7' is not allowed"}}
+           : std::vector<Case>{{cyclone_xml("10.99.0.1", "127.0.0.1", "false"),
+                                "'10.99.0.1' is not an address of this machine"},
+                               {cyclone_xml("127.0.0.1", "0.0.0.0", "false"), "wildcard"},
+                               {cyclone_xml("127.0.0.1", "127.0.0.1", "true"), "AllowMulticast"},
+                               {cyclone_xml("127.0.0.1", "10.99.0.7", "false"),
+                                "'10.99.0.7' is not allowed"}};
+  int i = 0;
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.expected);
+    const TempFile file("allow_" + std::to_string(i++) + (fast ? "_fastdds.xml" : "_cyclone.xml"),
+                        c.xml);
+    auto o = options(suite_domain(kSuiteNonLoopback));
+    o.dds_profile_file = file.path();
+    if (fast) o.participant_profile = "allow_case_" + std::to_string(i - 1);
+    o.allowed_addresses = {"10.99.0.1", "10.99.0.2"};
+    try {
+      make_participant(o);
+      ADD_FAILURE() << "accepted: " << c.xml;
+    } catch (const std::invalid_argument& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(c.expected), std::string::npos) << what;
+      EXPECT_NE(what.find("Allowed: loopback, 10.99.0.1, 10.99.0.2"), std::string::npos) << what;
+    }
+  }
+  auto o = options(suite_domain(kSuiteNonLoopback));
+  o.allowed_addresses = {"not-an-address"};
+  EXPECT_THROW(make_participant(o), std::invalid_argument);
 }
 
 TEST(BusErrors, ParticipantProfileMustExist) {

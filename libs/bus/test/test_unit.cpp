@@ -129,6 +129,46 @@ TEST(BusProfiles, LoopbackAddresses) {
   }
 }
 
+TEST(BusAddressGuard, AllowListRules) {
+  const internal::AddressPolicy lo_only;
+  EXPECT_EQ(lo_only.check_peer("127.0.0.1"), "");
+  EXPECT_NE(lo_only.check_peer("10.77.0.2").find("not allowed (allowed: loopback only)"),
+            std::string::npos);
+  const internal::AddressPolicy lan({"10.77.0.1", "10.77.0.2"},
+                                    {{"lo", "127.0.0.1"}, {"eth0", "10.77.0.1"}});
+  EXPECT_EQ(lan.check_peer("10.77.0.2"), "");
+  EXPECT_EQ(lan.check_bind("10.77.0.1"), "");
+  EXPECT_EQ(lan.check_interface("eth0"), "");
+  // A peer of the deployment is not an address to bind to on this host.
+  EXPECT_NE(lan.check_bind("10.77.0.2").find("not an address of this machine"), std::string::npos)
+      << lan.check_bind("10.77.0.2");
+  EXPECT_NE(lan.check_peer("10.77.0.9").find("'10.77.0.9' is not allowed"), std::string::npos);
+  EXPECT_NE(lan.check_peer("0.0.0.0").find("wildcard"), std::string::npos);
+  EXPECT_NE(lan.check_bind("0.0.0.0").find("wildcard"), std::string::npos);
+  EXPECT_NE(lan.check_peer("239.255.0.1").find("multicast"), std::string::npos);
+  EXPECT_NE(lan.check_peer("10.77.0.255x").find("not an IPv4 address"), std::string::npos);
+  EXPECT_NE(lan.check_interface("wlan0").find("no interface 'wlan0'"), std::string::npos);
+  EXPECT_EQ(lan.allowed_text(), "loopback, 10.77.0.1, 10.77.0.2");
+}
+
+TEST(BusAddressGuard, CycloneConfigOfAHostPassesOnlyThere) {
+  const std::string xml =
+      "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface "
+      "address=\"10.77.0.1\"/></Interfaces><AllowMulticast>false</AllowMulticast></General>"
+      "<Discovery><Peers><Peer address=\"10.77.0.1\"/><Peer address=\"10.77.0.2\"/></Peers>"
+      "</Discovery></Domain></CycloneDDS>";
+  const internal::AddressPolicy here({"10.77.0.1", "10.77.0.2"},
+                                     {{"lo", "127.0.0.1"}, {"eth0", "10.77.0.1"}});
+  EXPECT_EQ(internal::cyclonedds_address_violations(xml, "h.xml", here),
+            std::vector<std::string>{});
+  // The same file on a machine without 10.77.0.1, and with loopback only allowed.
+  const internal::AddressPolicy elsewhere({"10.77.0.1", "10.77.0.2"}, {{"lo", "127.0.0.1"}});
+  EXPECT_NE(internal::join(internal::cyclonedds_address_violations(xml, "h.xml", elsewhere))
+                .find("'10.77.0.1' is not an address of this machine"),
+            std::string::npos);
+  EXPECT_EQ(internal::cyclonedds_address_violations(xml, "h.xml").size(), 3u);
+}
+
 TEST(BusProfiles, CycloneYamlParsesTheShippedProfiles) {
   const auto p = internal::load_qos_yaml(deploy_dir() + "/qos/cyclonedds_qos.yaml");
   ASSERT_GE(p.size(), 5u);

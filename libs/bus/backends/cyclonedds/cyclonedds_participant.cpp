@@ -101,8 +101,10 @@ class CycloneParticipant final : public Participant {
  public:
   explicit CycloneParticipant(const internal::ResolvedOptions& o) : options_(o) {
     const std::string xml = internal::read_file(o.dds_profile_file, "DDS profile file");
-    internal::enforce_loopback(internal::cyclonedds_loopback_violations(xml, o.dds_profile_file),
-                               o);
+    internal::enforce_addresses(
+        internal::cyclonedds_address_violations(
+            xml, o.dds_profile_file, internal::AddressPolicy::for_this_machine(o.allowed_addresses)),
+        o);
     for (auto& p : internal::load_qos_yaml(o.qos_file)) {
       names_.push_back(p.name);
       profiles_.emplace(p.name, std::move(p));
@@ -123,10 +125,14 @@ class CycloneParticipant final : public Participant {
     subscriptions_ =
         dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, l);
     dds_delete_listener(l);
+    participants_ = dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr,
+                                      nullptr);
+    if (dds_get_guid(participant_, &guid_) != DDS_RETCODE_OK) guid_ = {};
   }
   ~CycloneParticipant() override {
     dds_delete(publications_);  // first: its listener uses topics_
     dds_delete(subscriptions_);
+    dds_delete(participants_);
     dds_delete(participant_);
     DomainRegistry::instance().release(options_.domain_id);
   }
@@ -134,6 +140,29 @@ class CycloneParticipant final : public Participant {
   [[nodiscard]] std::string_view backend() const noexcept override { return "cyclonedds"; }
   [[nodiscard]] std::uint32_t domain_id() const noexcept override { return options_.domain_id; }
   [[nodiscard]] std::vector<std::string> qos_profiles() const override { return names_; }
+  [[nodiscard]] std::vector<std::string> remote_participants() const override {
+    // The DCPSParticipant builtin topic keeps one instance per participant: read them all.
+    std::vector<std::string> out;
+    constexpr int kMax = 64;
+    void* samples[kMax] = {};
+    dds_sample_info_t infos[kMax];
+    const dds_return_t n = dds_read(participants_, samples, infos, kMax, kMax);
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!infos[i].valid_data || infos[i].instance_state != DDS_IST_ALIVE) continue;
+      const auto* p = static_cast<const dds_builtintopic_participant_t*>(samples[i]);
+      if (std::equal(std::begin(p->key.v), std::end(p->key.v), std::begin(guid_.v))) continue;
+      char* name = nullptr;
+      if (p->qos != nullptr && dds_qget_entity_name(p->qos, &name) && name != nullptr) {
+        out.emplace_back(name);
+        dds_free(name);
+      } else {
+        out.emplace_back();
+      }
+    }
+    if (n > 0) dds_return_loan(participants_, samples, n);
+    std::sort(out.begin(), out.end());
+    return out;
+  }
 
   std::unique_ptr<detail::WriterBackend> create_writer(const detail::EndpointSpec& spec) override;
   std::unique_ptr<detail::ReaderBackend> create_reader(const detail::EndpointSpec& spec) override;
@@ -228,6 +257,8 @@ class CycloneParticipant final : public Participant {
   dds_entity_t participant_ = 0;
   dds_entity_t publications_ = 0;
   dds_entity_t subscriptions_ = 0;
+  dds_entity_t participants_ = 0;  ///< DCPSParticipant reader
+  dds_guid_t guid_{};              ///< this participant's, left out of remote_participants()
   std::map<std::string, TopicEntry> topics_;
   internal::RemoteEndpoints remotes_;
 };

@@ -14,7 +14,7 @@
 
 namespace wmr::bus::fastdds {
 
-/// Called with the participant QoS loaded from the profile, before the loopback guard sees it
+/// Called with the participant QoS loaded from the profile, before the address guard sees it
 /// (tests use it to wrap the transport; the guard still checks the result).
 using ParticipantQosHook = std::function<void(eprosima::fastdds::dds::DomainParticipantQos&)>;
 
@@ -26,11 +26,12 @@ std::shared_ptr<Participant> make_participant(const internal::ResolvedOptions& o
 /// @throws std::invalid_argument if it is missing, malformed or refused by Fast DDS.
 void load_profiles_file(const std::string& path, std::string_view what);
 
-/// The loopback problems of a participant QoS (empty if loopback-only): builtin transports,
-/// transports without a loopback interface whitelist, multicast or non-loopback locators, no
-/// explicit metatraffic unicast locators or initial peers (Fast DDS would then multicast).
-std::vector<std::string> loopback_violations(
-    const eprosima::fastdds::dds::DomainParticipantQos& qos);
+/// What a participant QoS breaks of the address guard's `policy` (empty if nothing): builtin
+/// transports, transports without an interface whitelist, multicast locators, addresses not
+/// allowed, no explicit metatraffic unicast locators or initial peers (Fast DDS would then
+/// multicast).
+std::vector<std::string> address_violations(const eprosima::fastdds::dds::DomainParticipantQos& qos,
+                                            const internal::AddressPolicy& policy = {});
 
 /// The vendor-neutral view of a writer/reader profile pair, for comparison with the Cyclone file.
 internal::QosProfile to_profile(const std::string& name,

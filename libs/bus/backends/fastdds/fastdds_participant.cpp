@@ -1,4 +1,5 @@
 // The Fast DDS backend: participant, typed writers and readers over the generated types.
+#include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
 #include <fastdds/rtps/reader/ReaderDiscoveryInfo.h>
 #include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
 #include <tinyxml2.h>
@@ -79,7 +80,9 @@ class FastParticipant final : public Participant, private dds::DomainParticipant
     }
     options_.participant_profile = profile;
     if (hook) hook(qos);
-    internal::enforce_loopback(loopback_violations(qos), options_);
+    internal::enforce_addresses(
+        address_violations(qos, internal::AddressPolicy::for_this_machine(o.allowed_addresses)),
+        options_);
     qos.name(o.name);
 
     load_profiles_file(o.qos_file, "QoS profile file");
@@ -106,6 +109,13 @@ class FastParticipant final : public Participant, private dds::DomainParticipant
   [[nodiscard]] std::string_view backend() const noexcept override { return "fastdds"; }
   [[nodiscard]] std::uint32_t domain_id() const noexcept override { return options_.domain_id; }
   [[nodiscard]] std::vector<std::string> qos_profiles() const override { return writer_profiles_; }
+  [[nodiscard]] std::vector<std::string> remote_participants() const override {
+    const std::lock_guard lock(mutex_);
+    std::vector<std::string> out;
+    for (const auto& [guid, name] : participants_) out.push_back(name);
+    std::sort(out.begin(), out.end());
+    return out;
+  }
 
   std::unique_ptr<detail::WriterBackend> create_writer(const detail::EndpointSpec& spec) override;
   std::unique_ptr<detail::ReaderBackend> create_reader(const detail::EndpointSpec& spec) override;
@@ -186,6 +196,19 @@ class FastParticipant final : public Participant, private dds::DomainParticipant
     internal::TopicEndpoints endpoints;
   };
 
+  void on_participant_discovery(dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using S = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    std::ostringstream id;
+    id << info.info.m_guid;
+    const std::lock_guard lock(mutex_);
+    if (info.status == S::DISCOVERED_PARTICIPANT || info.status == S::CHANGED_QOS_PARTICIPANT) {
+      participants_[id.str()] = info.info.m_participantName.to_string();
+    } else {
+      participants_.erase(id.str());
+    }
+  }
+
   // Discovery of remote endpoints: a topic name with another type is reported (DDS just never
   // matches them). Runs on a Fast DDS thread; event handlers must not create or delete endpoints.
   void on_publisher_discovery(dds::DomainParticipant*,
@@ -224,7 +247,8 @@ class FastParticipant final : public Participant, private dds::DomainParticipant
   }
 
   internal::ResolvedOptions options_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
+  std::map<std::string, std::string> participants_;  ///< remote participants: GUID → name
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;

@@ -1,4 +1,4 @@
-// Fast DDS profile files, the loopback guard on the participant QoS, and the vendor-neutral view
+// Fast DDS profile files, the address guard on the participant QoS, and the vendor-neutral view
 // of endpoint profiles.
 #include <fastdds/rtps/transport/ChainingTransportDescriptor.h>
 #include <fastdds/rtps/transport/SocketTransportDescriptor.h>
@@ -56,15 +56,20 @@ bool is_shm(const Locator_t& l) {
   return l.kind == LOCATOR_KIND_SHM;
 }
 
+enum class Use : std::uint8_t { kBind, kPeer };
+
 template <class List>
-void check_locators(const List& list, const std::string& what, std::vector<std::string>& v) {
+void check_locators(const List& list, const std::string& what, Use use,
+                    const internal::AddressPolicy& policy, std::vector<std::string>& v) {
   for (const Locator_t& l : list) {
     if (is_shm(l)) continue;
     const std::string a = address_of(l);
-    if (!internal::is_loopback(a)) {
-      v.push_back(what + " has " + (a.empty() ? std::string("a locator of unknown kind") : a) +
-                  ", not loopback");
+    if (a.empty()) {
+      v.push_back(what + " has a locator of unknown kind");
+      continue;
     }
+    const std::string why = use == Use::kBind ? policy.check_bind(a) : policy.check_peer(a);
+    if (!why.empty()) v.push_back(what + ": " + why);
   }
 }
 
@@ -74,59 +79,72 @@ void check_no_multicast(const List& list, const std::string& what, std::vector<s
 }
 
 void check_transport(const std::shared_ptr<rtps::TransportDescriptorInterface>& t,
-                     std::vector<std::string>& v) {
+                     const internal::AddressPolicy& policy, std::vector<std::string>& v) {
   if (!t) return;
   if (const auto* chain = dynamic_cast<const rtps::ChainingTransportDescriptor*>(t.get())) {
-    check_transport(chain->low_level_descriptor, v);
+    check_transport(chain->low_level_descriptor, policy, v);
     return;
   }
   if (dynamic_cast<const rtps::SharedMemTransportDescriptor*>(t.get()) != nullptr) return;
   if (const auto* socket = dynamic_cast<const rtps::SocketTransportDescriptor*>(t.get())) {
-    const char* kind =
+    const std::string kind =
         dynamic_cast<const rtps::UDPv4TransportDescriptor*>(t.get()) != nullptr   ? "UDPv4"
         : dynamic_cast<const rtps::UDPv6TransportDescriptor*>(t.get()) != nullptr ? "UDPv6"
                                                                                   : "TCP";
     if (socket->interfaceWhiteList.empty()) {
-      v.push_back(std::string(kind) +
-                  " transport without interfaceWhiteList (it would use every interface)");
+      v.push_back(kind + " transport without interfaceWhiteList (it would use every interface)");
     }
     for (const auto& a : socket->interfaceWhiteList) {
-      if (!internal::is_loopback(a)) {
-        v.push_back(std::string(kind) + " transport whitelists '" + a + "', not loopback");
+      if (const auto why = policy.check_bind(a); !why.empty()) {
+        v.push_back(kind + " transport interfaceWhiteList: " + why);
       }
     }
     return;
   }
-  v.emplace_back("a user transport of unknown kind (cannot prove it is loopback-only)");
+  v.emplace_back("a user transport of unknown kind (the guard cannot tell which addresses it uses)");
 }
 
 }  // namespace
 
-std::vector<std::string> loopback_violations(const dds::DomainParticipantQos& qos) {
+std::vector<std::string> address_violations(const dds::DomainParticipantQos& qos,
+                                            const internal::AddressPolicy& policy) {
   std::vector<std::string> v;
   if (qos.transport().use_builtin_transports) {
     v.emplace_back(
         "useBuiltinTransports is true (the builtin UDPv4 transport uses every "
         "interface and multicast)");
   }
-  for (const auto& t : qos.transport().user_transports) check_transport(t, v);
+  for (const auto& t : qos.transport().user_transports) check_transport(t, policy, v);
   const auto& b = qos.wire_protocol().builtin;
   if (b.metatrafficUnicastLocatorList.empty()) {
     v.emplace_back(
         "no builtin/metatrafficUnicastLocatorList (Fast DDS would then announce "
         "multicast discovery locators on every interface)");
   }
-  check_locators(b.metatrafficUnicastLocatorList, "builtin/metatrafficUnicastLocatorList", v);
+  check_locators(b.metatrafficUnicastLocatorList, "builtin/metatrafficUnicastLocatorList",
+                 Use::kBind, policy, v);
   check_no_multicast(b.metatrafficMulticastLocatorList, "builtin/metatrafficMulticastLocatorList",
                      v);
-  if (b.initialPeersList.empty()) {
+  using eprosima::fastrtps::rtps::DiscoveryProtocol_t;
+  const auto protocol = b.discovery_config.discoveryProtocol;
+  const bool client =
+      protocol == DiscoveryProtocol_t::CLIENT || protocol == DiscoveryProtocol_t::SUPER_CLIENT;
+  if (client) {
+    if (b.discovery_config.m_DiscoveryServers.empty()) {
+      v.emplace_back("a discovery CLIENT without builtin/discovery_config/discoveryServersList");
+    }
+  } else if (b.initialPeersList.empty()) {
     v.emplace_back("no builtin/initialPeersList (discovery would use multicast)");
   }
-  check_locators(b.initialPeersList, "builtin/initialPeersList", v);
+  check_locators(b.initialPeersList, "builtin/initialPeersList", Use::kPeer, policy, v);
   for (const auto& server : b.discovery_config.m_DiscoveryServers) {
-    check_locators(server.metatrafficUnicastLocatorList, "a discovery server", v);
+    check_locators(server.metatrafficUnicastLocatorList, "a discovery server", Use::kPeer, policy,
+                   v);
+    check_no_multicast(server.metatrafficMulticastLocatorList, "a discovery server's multicast list",
+                       v);
   }
-  check_locators(qos.wire_protocol().default_unicast_locator_list, "defaultUnicastLocatorList", v);
+  check_locators(qos.wire_protocol().default_unicast_locator_list, "defaultUnicastLocatorList",
+                 Use::kBind, policy, v);
   check_no_multicast(qos.wire_protocol().default_multicast_locator_list,
                      "defaultMulticastLocatorList", v);
   return v;

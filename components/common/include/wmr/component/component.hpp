@@ -42,15 +42,23 @@ struct CommonOptions {
   std::vector<std::string> robots;
   std::string backend;       ///< --backend; empty: $WMR_BACKEND, else fastdds
   std::uint32_t domain = 0;  ///< --domain; default $WMR_DOMAIN, else 0
-  std::string dds_profile;   ///< --dds-profile; empty: the loopback-only default
+  std::string dds_profile;   ///< --dds-profile; default $WMR_DDS_PROFILE, else loopback only
   std::string qos_file;      ///< --qos-file; empty: deploy/qos/
-  bool allow_non_loopback = false;
+  /// --allow-address (repeatable); default $WMR_DDS_ALLOW (comma-separated): addresses the DDS
+  /// profile may use besides loopback (the launcher passes a multi-host deployment's hosts).
+  std::vector<std::string> allowed_addresses;
+  /// The participant's name in discovery: $WMR_COMPONENT@$WMR_HOST when the launcher started
+  /// it (the supervisor waits for these names), else wmr-<component>.
+  std::string participant_name;
   Mode mode = Mode::kLockstep;
   std::string profile = "ideal";
   std::uint64_t seed = 1;
   std::vector<std::string> sets;  ///< --set key=value
   std::string log_level = "info";
 };
+
+/// "a,b,c" → {"a", "b", "c"} (empty items dropped, spaces trimmed).
+std::vector<std::string> split_list(std::string_view text);
 
 /// Adds the common options to `app`. `multi_robot`: --robot may repeat (the controller).
 void add_common_options(CLI::App& app, CommonOptions& options, bool multi_robot = false);

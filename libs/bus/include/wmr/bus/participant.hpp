@@ -22,12 +22,17 @@ inline constexpr std::uint32_t kMaxDomainId = 232;
 
 /// How a participant is made. Defaults give a loopback-only participant on domain 0 with the
 /// profile files of deploy/.
+///
+/// The address guard (docs/BUS.md): before any socket exists, every address the vendor profile
+/// would bind to or send to is checked. Loopback is always allowed, `allowed_addresses` besides;
+/// a wildcard, a multicast locator or multicast discovery is never allowed, and an address to
+/// bind to must be one of this machine's.
 struct ParticipantOptions {
   /// "fastdds" or "cyclonedds". Empty: $WMR_BACKEND, else "fastdds".
   std::string backend;
   /// DDS domain id, 0..kMaxDomainId.
   std::uint32_t domain_id = 0;
-  /// Participant name shown in discovery.
+  /// Participant name shown in discovery (remote_participants() of the others).
   std::string name = "wmr";
   /// Vendor participant/transport profile file (Fast DDS XML profiles; Cyclone XML config).
   /// Empty: the loopback-only default, deploy/dds/<vendor>_loopback.xml.
@@ -38,9 +43,9 @@ struct ParticipantOptions {
   std::string participant_profile;
   /// Endpoint QoS profiles file. Empty: deploy/qos/fastdds_profiles.xml resp. cyclonedds_qos.yaml.
   std::string qos_file;
-  /// A profile that would use another interface than loopback is refused unless this is true.
-  /// Only a deployment that really crosses hosts sets it.
-  bool allow_non_loopback = false;
+  /// IPv4 addresses the profile may use besides loopback: a multi-host deployment's hosts
+  /// (the launcher passes them in WMR_DDS_ALLOW). Empty: loopback only.
+  std::vector<std::string> allowed_addresses;
 };
 
 /// The backends compiled into this build, e.g. {"fastdds", "cyclonedds"}.
@@ -151,6 +156,10 @@ class Participant : public std::enable_shared_from_this<Participant> {
   [[nodiscard]] virtual std::uint32_t domain_id() const noexcept = 0;
   /// Names of the QoS profiles of the loaded QoS file.
   [[nodiscard]] virtual std::vector<std::string> qos_profiles() const = 0;
+  /// Names (ParticipantOptions::name) of the other participants of the domain discovered so far
+  /// and not gone, of either vendor, sorted; a name shared by several appears once per
+  /// participant.
+  [[nodiscard]] virtual std::vector<std::string> remote_participants() const = 0;
 
   /// For Writer<T>/Reader<T>.
   /// @throws std::invalid_argument for an unknown QoS profile (the message lists the known ones)
@@ -166,8 +175,8 @@ class Participant : public std::enable_shared_from_this<Participant> {
 
 /// Makes a participant with the backend options.backend (resolved by resolve_backend()).
 /// @throws std::invalid_argument for an unknown backend, a domain id > kMaxDomainId, a missing or
-///         malformed profile file, or a profile that is not loopback-only while
-///         !options.allow_non_loopback (the message says which setting and how to allow it);
+///         malformed profile file, or a profile that breaks the address guard (the message says
+///         which setting, which address and what is allowed);
 ///         std::runtime_error if the middleware fails.
 std::shared_ptr<Participant> make_participant(const ParticipantOptions& options);
 

@@ -1,5 +1,6 @@
-# wmr-launch: runs a deployment file on the local host (deploy/deployments/). No DDS.
-add_library(wmr_launch STATIC deployment.cpp launcher.cpp)
+# wmr-launch: runs a deployment file (deploy/deployments/), on this host or one host's part of a
+# multi-host deployment; wmr-netns: network namespaces as hosts. No DDS.
+add_library(wmr_launch STATIC deployment.cpp launcher.cpp dds_config.cpp netns.cpp)
 target_include_directories(wmr_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(wmr_launch PRIVATE yaml-cpp wmr_warnings)
 # yaml_reader.hpp (header-only) from libs/config
@@ -7,3 +8,6 @@ target_include_directories(wmr_launch PRIVATE ${PROJECT_SOURCE_DIR}/libs/config/
 
 add_executable(wmr-launch main.cpp)
 target_link_libraries(wmr-launch PRIVATE wmr_launch CLI11::CLI11 wmr_warnings)
+
+add_executable(wmr-netns netns_main.cpp)
+target_link_libraries(wmr-netns PRIVATE wmr_launch CLI11::CLI11 wmr_warnings)

@@ -1,7 +1,10 @@
 #include "launch/deployment.hpp"
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -12,6 +15,17 @@
 namespace wmr::launch {
 
 namespace {
+
+bool has_host(const Deployment& d, const std::string& name) {
+  return std::any_of(d.hosts.begin(), d.hosts.end(),
+                     [&](const HostSpec& h) { return h.name == name; });
+}
+
+std::string host_names(const Deployment& d) {
+  std::string out;
+  for (const auto& h : d.hosts) out += (out.empty() ? "" : ", ") + h.name;
+  return out;
+}
 
 class Reader : public config::YamlReader<DeploymentError> {
  public:
@@ -44,17 +58,49 @@ class Reader : public config::YamlReader<DeploymentError> {
     return b;
   }
 
+  std::string name(const YAML::Node& n, const std::string& what) const {
+    const std::string v = text(n, what);
+    if (v.empty() ||
+        v.find_first_not_of("abcdefghijklmnopqrstuvwxyz"
+                            "ABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") != std::string::npos) {
+      fail(n, what + " '" + v + "' must be letters, digits, '_' or '-'");
+    }
+    return v;
+  }
+
+  HostSpec host(const YAML::Node& n, std::size_t index) const {
+    const std::string what = "host " + std::to_string(index + 1);
+    if (!n.IsMap()) fail(n, what + " must be a mapping {name: NAME, address: A.B.C.D}");
+    only_keys(n, {"name", "address"}, what);
+    if (!n["name"]) fail(n, what + ": 'name' is required");
+    if (!n["address"]) fail(n, what + ": 'address' is required (its IPv4 address)");
+    HostSpec h;
+    h.name = name(n["name"], what + ".name");
+    h.address = text(n["address"], h.name + ".address");
+    in_addr a{};
+    if (::inet_pton(AF_INET, h.address.c_str(), &a) != 1) {
+      fail(n["address"], h.name + ".address '" + h.address +
+                             "': expected an IPv4 address in dotted decimal (a.b.c.d)");
+    }
+    const auto first = ntohl(a.s_addr) >> 24;
+    if (a.s_addr == 0 || (first >= 224 && first <= 239) || first == 255) {
+      fail(n["address"], h.name + ".address '" + h.address +
+                             "': a wildcard, multicast or broadcast address cannot be a host's");
+    }
+    return h;
+  }
+
   ComponentSpec component(const YAML::Node& n, std::size_t index) const {
     const std::string what = "component " + std::to_string(index + 1);
-    only_keys(n, {"name", "executable", "args", "env", "backend", "exit_with", "ok_exit"}, what);
+    only_keys(n,
+              {"name", "host", "executable", "args", "env", "backend", "exit_with", "ok_exit",
+               "participant"},
+              what);
     ComponentSpec c;
     if (!n["name"]) fail(n, what + ": 'name' is required");
-    c.name = text(n["name"], what + ".name");
-    if (c.name.empty() ||
-        c.name.find_first_not_of("abcdefghijklmnopqrstuvwxyz"
-                                 "ABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") != std::string::npos) {
-      fail(n["name"], what + ": name '" + c.name + "' must be letters, digits, '_' or '-'");
-    }
+    c.name = name(n["name"], what + ": name");
+    if (n["host"]) c.host = name(n["host"], c.name + ".host");
+    if (n["participant"]) c.participant = boolean(n["participant"], c.name + ".participant");
     if (!n["executable"]) fail(n, what + " (" + c.name + "): 'executable' is required");
     c.executable = text(n["executable"], c.name + ".executable");
     if (c.executable.empty()) fail(n["executable"], c.name + ".executable is empty");
@@ -82,7 +128,9 @@ class Reader : public config::YamlReader<DeploymentError> {
 
   Deployment deployment(const YAML::Node& root, const std::string& default_name) const {
     if (!root.IsDefined() || root.IsNull()) fail(root, "empty deployment file");
-    only_keys(root, {"name", "description", "domain", "backend", "grace_s", "env", "components"},
+    only_keys(root,
+              {"name", "description", "domain", "backend", "grace_s", "env", "hosts",
+               "discovery_server", "components"},
               "the deployment");
     Deployment d;
     d.name = root["name"] ? text(root["name"], "name") : default_name;
@@ -104,6 +152,43 @@ class Reader : public config::YamlReader<DeploymentError> {
       d.grace_s = g;
     }
     if (root["env"]) d.env = env(root["env"], "env");
+    if (const YAML::Node hosts = root["hosts"]) {
+      if (!hosts.IsSequence() || hosts.size() == 0) {
+        fail(hosts, "hosts must be a non-empty list of {name, address}");
+      }
+      for (std::size_t i = 0; i < hosts.size(); ++i) {
+        HostSpec h = host(hosts[i], i);
+        for (const auto& other : d.hosts) {
+          if (other.name == h.name) fail(hosts[i]["name"], "host name '" + h.name + "' is used twice");
+          if (other.address == h.address) {
+            fail(hosts[i]["address"], "hosts " + other.name + " and " + h.name +
+                                          " have the same address " + h.address);
+          }
+        }
+        d.hosts.push_back(std::move(h));
+      }
+    }
+    if (const YAML::Node ds = root["discovery_server"]) {
+      if (d.hosts.empty()) fail(ds, "discovery_server needs hosts (a multi-host deployment)");
+      if (!ds.IsMap()) fail(ds, "discovery_server must be a mapping {host: NAME, port: N}");
+      only_keys(ds, {"host", "port"}, "discovery_server");
+      if (!ds["host"]) fail(ds, "discovery_server: 'host' is required");
+      DiscoveryServerSpec server;
+      server.host = name(ds["host"], "discovery_server.host");
+      if (!has_host(d, server.host)) {
+        fail(ds["host"], "discovery_server.host '" + server.host + "' is not one of the hosts (" +
+                             host_names(d) + ")");
+      }
+      if (ds["port"]) {
+        long port = 0;
+        if (!ds["port"].IsScalar() || !YAML::convert<long>::decode(ds["port"], port) ||
+            port < 1024 || port > 65535) {
+          fail(ds["port"], "discovery_server.port must be a UDP port 1024..65535");
+        }
+        server.port = static_cast<unsigned>(port);
+      }
+      d.discovery_server = server;
+    }
     const YAML::Node list = root["components"];
     if (!list) fail(root, "'components' is required");
     if (!list.IsSequence() || list.size() == 0) {
@@ -117,6 +202,24 @@ class Reader : public config::YamlReader<DeploymentError> {
         fail(list[i]["name"], "component name '" + c.name + "' is used twice");
       }
       if (c.exit_with) ++exit_with;
+      if (d.hosts.empty() && !c.host.empty()) {
+        fail(list[i]["host"], c.name + ".host '" + c.host +
+                                  "': the deployment names no hosts (add a 'hosts' list)");
+      }
+      if (!d.hosts.empty() && c.host.empty()) {
+        fail(list[i], c.name + ": 'host' is required in a deployment with hosts (" +
+                          host_names(d) + ")");
+      }
+      if (!c.host.empty() && !has_host(d, c.host)) {
+        fail(list[i]["host"],
+             c.name + ".host '" + c.host + "' is not one of the hosts (" + host_names(d) + ")");
+      }
+      if (d.discovery_server && c.backend == "cyclonedds") {
+        fail(list[i]["backend"], c.name +
+                                     ".backend cyclonedds: Cyclone DDS cannot be a client of the "
+                                     "Fast DDS discovery server (use peers: remove "
+                                     "discovery_server)");
+      }
       d.components.push_back(std::move(c));
     }
     if (exit_with > 1) fail(list, "at most one component may have exit_with: true");
@@ -125,6 +228,15 @@ class Reader : public config::YamlReader<DeploymentError> {
 };
 
 }  // namespace
+
+const HostSpec& Deployment::host(const std::string& host_name) const {
+  for (const auto& h : hosts) {
+    if (h.name == host_name) return h;
+  }
+  throw DeploymentError("deployment " + name + ": no host '" + host_name + "'" +
+                        (hosts.empty() ? std::string(" (it names no hosts)")
+                                       : " (its hosts: " + host_names(*this) + ")"));
+}
 
 Deployment parse_deployment(const std::string& yaml_text, const std::string& origin) {
   YAML::Node root;
@@ -155,9 +267,23 @@ std::string to_yaml(const Deployment& d) {
     for (const auto& [k, v] : d.env) out << YAML::Key << k << YAML::Value << v;
     out << YAML::EndMap;
   }
+  if (!d.hosts.empty()) {
+    out << YAML::Key << "hosts" << YAML::Value << YAML::BeginSeq;
+    for (const auto& h : d.hosts) {
+      out << YAML::Flow << YAML::BeginMap << YAML::Key << "name" << YAML::Value << h.name
+          << YAML::Key << "address" << YAML::Value << h.address << YAML::EndMap;
+    }
+    out << YAML::EndSeq;
+  }
+  if (d.discovery_server) {
+    out << YAML::Key << "discovery_server" << YAML::Value << YAML::Flow << YAML::BeginMap
+        << YAML::Key << "host" << YAML::Value << d.discovery_server->host << YAML::Key << "port"
+        << YAML::Value << d.discovery_server->port << YAML::EndMap;
+  }
   out << YAML::Key << "components" << YAML::Value << YAML::BeginSeq;
   for (const auto& c : d.components) {
     out << YAML::BeginMap << YAML::Key << "name" << YAML::Value << c.name;
+    if (!c.host.empty()) out << YAML::Key << "host" << YAML::Value << c.host;
     out << YAML::Key << "executable" << YAML::Value << c.executable;
     out << YAML::Key << "args" << YAML::Value << YAML::Flow << YAML::BeginSeq;
     for (const auto& a : c.args) out << YAML::DoubleQuoted << a;
@@ -169,6 +295,7 @@ std::string to_yaml(const Deployment& d) {
     }
     if (!c.backend.empty()) out << YAML::Key << "backend" << YAML::Value << c.backend;
     if (c.exit_with) out << YAML::Key << "exit_with" << YAML::Value << true;
+    if (!c.participant) out << YAML::Key << "participant" << YAML::Value << false;
     if (c.ok_exit != std::vector<int>{0}) {
       out << YAML::Key << "ok_exit" << YAML::Value << YAML::Flow << c.ok_exit;
     }

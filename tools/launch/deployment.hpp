@@ -22,6 +22,19 @@
 ///   - name: controller
 ///     executable: wmr-controller
 ///     ok_exit: [0, 1]             # optional: exit codes that are not a death (default [0])
+///   - name: board
+///     executable: wmr-board
+///     participant: false          # optional: it has no DDS participant (not waited for)
+/// ```
+///
+/// A multi-host deployment (docs/DEPLOYMENT.md) names its hosts and puts every component on one:
+/// ```yaml
+/// hosts:
+///   - {name: robot_pc, address: 10.77.0.1}
+///   - {name: desk, address: 10.77.0.2}
+/// discovery_server: {host: desk, port: 11811}   # optional: Fast DDS discovery server, else peers
+/// components:
+///   - {name: robot, host: robot_pc, executable: wmr-robot, args: [...]}
 /// ```
 
 #include <filesystem>
@@ -39,8 +52,21 @@ class DeploymentError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// One machine of a multi-host deployment.
+struct HostSpec {
+  std::string name;
+  std::string address;  ///< IPv4, dotted decimal: what its participants bind and peers reach
+};
+
+/// The Fast DDS discovery server of a deployment (fast-discovery-server, started on `host`).
+struct DiscoveryServerSpec {
+  std::string host;
+  unsigned port = 11811;
+};
+
 struct ComponentSpec {
   std::string name;
+  std::string host;  ///< a HostSpec name; empty in a deployment without hosts
   std::string executable;
   std::vector<std::string> args;
   std::map<std::string, std::string> env;
@@ -48,6 +74,9 @@ struct ComponentSpec {
   bool exit_with = false;  ///< the launcher ends with this component, with its exit code
   /// Exit codes that are a normal end, not a death (e.g. the controller's 1 after a failed step).
   std::vector<int> ok_exit{0};
+  /// False for a process without a DDS participant (wmr-board): the supervisor does not wait
+  /// for it.
+  bool participant = true;
 };
 
 struct Deployment {
@@ -56,7 +85,13 @@ struct Deployment {
   std::string backend;
   double grace_s = 3.0;
   std::map<std::string, std::string> env;
+  std::vector<HostSpec> hosts;  ///< empty: one host, this one, on loopback
+  std::optional<DiscoveryServerSpec> discovery_server;
   std::vector<ComponentSpec> components;
+
+  [[nodiscard]] bool multi_host() const { return !hosts.empty(); }
+  /// The host named `name`. @throws DeploymentError listing the hosts if there is none.
+  [[nodiscard]] const HostSpec& host(const std::string& name) const;
 };
 
 /// Reads and validates a deployment file. @throws DeploymentError ("file:line: reason").

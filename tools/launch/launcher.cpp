@@ -1,5 +1,7 @@
 #include "launch/launcher.hpp"
 
+#include <sched.h>
+
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
@@ -21,7 +23,11 @@
 #include <set>
 #include <system_error>
 #include <thread>
+#include <fstream>
+#include <optional>
 #include <vector>
+
+#include "launch/dds_config.hpp"
 
 extern char** environ;  // NOLINT: POSIX
 
@@ -146,6 +152,8 @@ std::string expand(const std::string& s, const std::map<std::string, std::string
 
 struct Child {
   std::string name;
+  std::string netns_path;  ///< /run/netns/NAME to enter before exec; empty: this one
+  bool service = false;    ///< the discovery server: stopped when the others have ended
   std::string exe;
   std::vector<std::string> argv;
   std::vector<std::string> envp;
@@ -252,6 +260,99 @@ void remove_shm_zombies(const std::set<std::string>& before) {
   }
 }
 
+std::string join_names(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& i : items) out += (out.empty() ? "" : ",") + i;
+  return out;
+}
+
+std::string hosts_with_components(const Deployment& d) {
+  std::string out;
+  for (const auto& h : d.hosts) {
+    std::string names;
+    for (const auto& c : d.components) {
+      if (c.host == h.name) names += (names.empty() ? "" : " ") + c.name;
+    }
+    out += (out.empty() ? "" : "; ") + h.name + ": " + (names.empty() ? "nothing" : names);
+  }
+  return out;
+}
+
+/// A private folder for the generated DDS files, removed with this object.
+struct GeneratedDir {
+  fs::path path;
+  GeneratedDir() {
+    std::string tmpl = (fs::temp_directory_path() / "wmr-launch-XXXXXX").string();
+    if (::mkdtemp(tmpl.data()) == nullptr) {
+      throw std::system_error(errno, std::generic_category(), "mkdtemp " + tmpl);
+    }
+    path = tmpl;
+  }
+  ~GeneratedDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  GeneratedDir(const GeneratedDir&) = delete;
+  GeneratedDir& operator=(const GeneratedDir&) = delete;
+  fs::path write(const std::string& name, const std::string& text) const {
+    const fs::path f = path / name;
+    std::ofstream out(f);
+    out << text;
+    if (!out) throw DeploymentError("cannot write " + f.string());
+    return f;
+  }
+};
+
+}  // namespace
+
+std::vector<ComponentSpec> components_to_run(const Deployment& d, const LaunchOptions& o) {
+  if (!d.multi_host()) {
+    if (!o.host.empty()) {
+      throw DeploymentError("--host " + o.host + ": deployment " + d.name +
+                            " names no hosts (it runs on this machine only)");
+    }
+    if (!o.netns_of.empty()) {
+      throw DeploymentError("deployment " + d.name + " names no hosts: nothing to put in network "
+                            "namespaces");
+    }
+    return d.components;
+  }
+  if (o.host.empty() && o.netns_of.empty()) {
+    throw DeploymentError("deployment " + d.name + " names hosts (" + hosts_with_components(d) +
+                          "): give --host NAME to start one host's part, or run every host on "
+                          "this machine in network namespaces (tools/wmr run --hosts netns)");
+  }
+  if (!o.host.empty()) (void)d.host(o.host);  // throws, listing the hosts
+  for (const auto& h : d.hosts) {
+    if (o.host.empty() && o.netns_of.count(h.name) == 0) {
+      throw DeploymentError("host " + h.name + " has no network namespace to run in");
+    }
+  }
+  std::vector<ComponentSpec> out;
+  if (d.discovery_server && (o.host.empty() || o.host == d.discovery_server->host)) {
+    ComponentSpec s;
+    s.name = "discovery_server";
+    s.host = d.discovery_server->host;
+    s.executable = "fast-discovery-server";
+    s.args = {"-i", "0", "-x", "${WMR_DISCOVERY_SERVER_XML}"};
+    s.participant = false;
+    s.ok_exit = {0, 1};
+    out.push_back(std::move(s));
+  }
+  for (const auto& c : d.components) {
+    if (o.host.empty() || c.host == o.host) out.push_back(c);
+  }
+  if (out.empty()) {
+    throw DeploymentError("host " + o.host + " runs no component of deployment " + d.name + " (" +
+                          hosts_with_components(d) + ")");
+  }
+  return out;
+}
+
+namespace {
+bool is_service(const ComponentSpec& c) {
+  return c.executable == "fast-discovery-server" && c.name == "discovery_server";
+}
 }  // namespace
 
 fs::path self_dir() {
@@ -268,11 +369,35 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
   }
 
   // Everything is resolved before anything starts.
+  const std::vector<ComponentSpec> specs = components_to_run(d, o);
+  std::optional<GeneratedDir> generated;
+  std::map<std::string, std::string> dds_files;  // "host/backend" → generated file
+  if (d.multi_host()) {
+    generated.emplace();
+    for (const auto& h : d.hosts) {
+      dds_files[h.name + "/fastdds"] =
+          generated->write(h.name + ".fastdds.xml", fastdds_profile_xml(d, h)).string();
+      if (!d.discovery_server) {
+        dds_files[h.name + "/cyclonedds"] =
+            generated->write(h.name + ".cyclonedds.xml", cyclonedds_config_xml(d, h)).string();
+      }
+    }
+    if (d.discovery_server) {
+      dds_files["discovery_server"] =
+          generated->write("discovery_server.xml", discovery_server_xml(d)).string();
+    }
+  }
+  const std::string expect = join_names(expected_participants(d));
+  const std::string allow = join_names(host_addresses(d));
   std::vector<Child> children;
   std::size_t width = 6;
-  for (const auto& spec : d.components) {
+  for (const auto& spec : specs) {
     Child c;
     c.name = spec.name;
+    c.service = is_service(spec);
+    if (auto it = o.netns_of.find(spec.host); it != o.netns_of.end()) {
+      c.netns_path = "/run/netns/" + it->second;
+    }
     c.exit_with = spec.exit_with;
     c.ok_exit = spec.ok_exit;
     c.exe = find_executable(spec, o.exe_dir);
@@ -292,6 +417,24 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
       env["WMR_BACKEND"] = it->second;
     }
     for (const auto& [k, v] : spec.env) env[k] = expand(v, env, spec.name + ": env " + k);
+    env["WMR_COMPONENT"] = spec.name;
+    env["WMR_HOST"] = spec.host.empty() ? "local" : spec.host;
+    env["WMR_EXPECT"] = expect;
+    if (d.multi_host()) {
+      const auto b = env.find("WMR_BACKEND");
+      const std::string backend = b == env.end() || b->second.empty() ? "fastdds" : b->second;
+      if (c.service) {
+        env["WMR_DISCOVERY_SERVER_XML"] = dds_files.at("discovery_server");
+      } else if (auto f = dds_files.find(spec.host + "/" + backend); f != dds_files.end()) {
+        env["WMR_DDS_PROFILE"] = f->second;
+      } else {
+        throw DeploymentError(spec.name + ": backend " + backend +
+                              " cannot join deployment " + d.name +
+                              " (Cyclone DDS cannot be a client of the Fast DDS discovery "
+                              "server)");
+      }
+      env["WMR_DDS_ALLOW"] = allow;
+    }
     c.argv.push_back(c.exe);
     for (const auto& a : spec.args) c.argv.push_back(expand(a, env, spec.name + ": args"));
     for (const auto& [k, v] : env) c.envp.push_back(k + "=" + v);
@@ -349,6 +492,17 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
       if (::getppid() != launcher) ::_exit(127);
       ::signal(SIGINT, SIG_DFL);
       ::signal(SIGTERM, SIG_DFL);
+      ::dup2(fds[1], 2);
+      if (!c.netns_path.empty()) {
+        const int ns = ::open(c.netns_path.c_str(), O_RDONLY | O_CLOEXEC);
+        if (ns < 0 || ::setns(ns, CLONE_NEWNET) != 0) {
+          const std::string msg = "cannot enter network namespace " + c.netns_path + ": " +
+                                  std::strerror(errno) + "\n";
+          [[maybe_unused]] const auto n = ::write(2, msg.data(), msg.size());
+          ::_exit(127);
+        }
+        ::close(ns);
+      }
       const int devnull = ::open("/dev/null", O_RDONLY);
       if (devnull >= 0) ::dup2(devnull, 0);
       ::dup2(fds[1], 1);
@@ -368,7 +522,9 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
     c.pid = pid;
     c.fd = fds[0];
     c.running = true;
-    std::string line = "started " + c.name + " (pid " + std::to_string(pid) + "):";
+    std::string line = "started " + c.name + " (pid " + std::to_string(pid) + ")" +
+                       (c.netns_path.empty() ? "" : " in " + fs::path(c.netns_path).filename().string()) +
+                       ":";
     for (std::size_t i = 0; i < c.argv.size(); ++i) {
       line += " " + (i == 0 ? fs::path(c.argv[i]).filename().string() : c.argv[i]);
     }
@@ -429,6 +585,20 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
         kill_at = Clock::now();  // a second Ctrl-C: no more grace
       } else {
         stop_all(std::string("got ") + strsignal(sig), kInterrupted);
+      }
+    }
+    if (!stopping) {
+      // The discovery server serves the others: once they have all ended, it is stopped.
+      const bool others_running = std::any_of(children.begin(), children.end(), [](const Child& c) {
+        return c.running && !c.service;
+      });
+      const bool services_running = std::any_of(
+          children.begin(), children.end(), [](const Child& c) { return c.running && c.service; });
+      if (!others_running && services_running) {
+        const bool any_failed = std::any_of(children.begin(), children.end(), [](const Child& c) {
+          return !c.service && failed(c.status, c.ok_exit);
+        });
+        stop_all("every component of this part ended", any_failed ? kComponentDied : 0);
       }
     }
     const bool any_running =

@@ -7,6 +7,13 @@
 ///   - the launcher gets SIGINT/SIGTERM: the result is kInterrupted.
 /// A component that exits with 0 before the end is reported and not waited for.
 /// Fast DDS shared-memory files that a killed component left in /dev/shm are removed.
+///
+/// Every component gets WMR_COMPONENT (its name), WMR_HOST (its host, "local" without hosts) and
+/// WMR_EXPECT (every component's "name@host": the supervisor waits for them). A multi-host
+/// deployment runs one host's part (LaunchOptions::host) or every host's part, each in its
+/// network namespace (LaunchOptions::netns_of); each component then also gets WMR_DDS_PROFILE,
+/// its host's generated DDS file (dds_config.hpp), and WMR_DDS_ALLOW, the hosts' addresses. A
+/// discovery server of the deployment is started first on its host.
 
 #include <sys/types.h>
 
@@ -45,6 +52,10 @@ struct LaunchOptions {
   std::FILE* out = stdout;                        ///< where the prefixed lines go
   bool echo = true;                               ///< false: component output is dropped
   std::vector<ProcessStats>* stats = nullptr;     ///< filled per component when given
+  /// A multi-host deployment: the host whose part this launcher runs.
+  std::string host;
+  /// A multi-host deployment on one machine: host → network namespace it runs in (every host).
+  std::map<std::string, std::string> netns_of;
 };
 
 /// A DDS domain in [first, last] whose first participant ports (7400 + 250·d + 0, 1, 10..13) are
@@ -57,12 +68,17 @@ std::string shortest(double v);
 
 /// Checks that every executable exists, then runs the deployment to its end (see the file
 /// comment). @throws DeploymentError before anything starts (missing executable, unknown
-/// component in backend_of, undefined ${VAR}).
+/// component in backend_of, undefined ${VAR}, a multi-host deployment without a host or
+/// namespaces, a host with nothing to run).
 int run_deployment(const Deployment& deployment, const LaunchOptions& options);
 
 /// The executable a component runs: absolute or relative paths as given, a bare name in
 /// `exe_dir`, then on PATH. @throws DeploymentError naming the component if there is none.
 std::string find_executable(const ComponentSpec& component, const std::filesystem::path& exe_dir);
+
+/// The components `o` runs of `d` (one host's, or all), with the deployment's discovery server
+/// first on its host. @throws DeploymentError as run_deployment.
+std::vector<ComponentSpec> components_to_run(const Deployment& d, const LaunchOptions& o);
 
 /// The folder of the running executable (/proc/self/exe).
 std::filesystem::path self_dir();

@@ -1,7 +1,10 @@
-// wmr-launch: runs a deployment file (deploy/deployments/*.yaml) on the local host.
+// wmr-launch: runs a deployment file (deploy/deployments/*.yaml): on this host, or one host's
+// part of a multi-host deployment (--host), or every host's part in its network namespace
+// (--netns PREFIX, namespaces made by wmr-netns up PREFIX --deployment FILE).
 //
-//   wmr-launch DEPLOYMENT.yaml [--domain N] [--backend fastdds|cyclonedds]
-//              [--backend-of NAME=BACKEND]... [--check]
+//   wmr-launch DEPLOYMENT.yaml [--host NAME | --netns PREFIX] [--domain N]
+//              [--backend fastdds|cyclonedds] [--backend-of NAME=BACKEND]... [--check]
+//              [--print-dds fastdds|cyclonedds|discovery_server --host NAME]
 //
 // Exit code: that of the component marked exit_with (the supervisor: 0 task succeeded, 1 failed),
 // 2 for a bad deployment file, 3 when a component died, 130 when interrupted.
@@ -11,6 +14,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "launch/dds_config.hpp"
 #include "launch/deployment.hpp"
 #include "launch/launcher.hpp"
 
@@ -21,12 +25,25 @@ int main(int argc, char** argv) {
   std::string backend;
   std::vector<std::string> backend_of;
   bool check = false;
+  std::string host;
+  std::string netns;
+  std::string print_dds;
   app.add_option("deployment", file, "deployment file (deploy/deployments/*.yaml)")->required();
   app.add_option("--domain", domain, "DDS domain id of every component (WMR_DOMAIN)")
       ->check(CLI::Range(0, 232));
   app.add_option("--backend", backend, "backend of every component (WMR_BACKEND)")
       ->check(CLI::IsMember({"fastdds", "cyclonedds"}));
   app.add_option("--backend-of", backend_of, "NAME=BACKEND: one component's backend (repeatable)");
+  auto* host_opt = app.add_option("--host", host,
+                                  "a multi-host deployment: start this host's part only");
+  app.add_option("--netns", netns,
+                 "a multi-host deployment: start every host's part, host H in network namespace "
+                 "PREFIX-H (wmr-netns up PREFIX --deployment FILE)")
+      ->excludes(host_opt);
+  app.add_option("--print-dds", print_dds,
+                 "print the generated DDS file of --host (fastdds, cyclonedds) or the discovery "
+                 "server's profile, start nothing")
+      ->check(CLI::IsMember({"fastdds", "cyclonedds", "discovery_server"}));
   app.add_flag("--check", check, "validate the file and the executables, print it, start nothing");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -47,8 +64,29 @@ int main(int argc, char** argv) {
       }
       o.backend_of[b.substr(0, eq)] = value;
     }
+    o.host = host;
+    if (!netns.empty()) {
+      for (const auto& h : d.hosts) o.netns_of[h.name] = netns + "-" + h.name;
+    }
+    if (!print_dds.empty()) {
+      if (print_dds == "discovery_server") {
+        if (!d.discovery_server) {
+          throw wmr::launch::DeploymentError("deployment " + d.name + " has no discovery_server");
+        }
+        std::cout << wmr::launch::discovery_server_xml(d);
+        return 0;
+      }
+      if (host.empty()) throw wmr::launch::DeploymentError("--print-dds: give --host NAME");
+      const auto& h = d.host(host);
+      std::cout << (print_dds == "fastdds" ? wmr::launch::fastdds_profile_xml(d, h)
+                                           : wmr::launch::cyclonedds_config_xml(d, h));
+      return 0;
+    }
     if (check) {
-      for (const auto& c : d.components) (void)wmr::launch::find_executable(c, o.exe_dir);
+      const bool whole = d.multi_host() && host.empty() && netns.empty();
+      for (const auto& c : whole ? d.components : wmr::launch::components_to_run(d, o)) {
+        (void)wmr::launch::find_executable(c, o.exe_dir);
+      }
       std::cout << wmr::launch::to_yaml(d);
       return 0;
     }

@@ -2,7 +2,8 @@
 # multi-host deployment; wmr-netns: network namespaces as hosts. No DDS.
 add_library(wmr_launch STATIC deployment.cpp launcher.cpp dds_config.cpp netns.cpp)
 target_include_directories(wmr_launch PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(wmr_launch PRIVATE yaml-cpp wmr_warnings)
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(wmr_launch PRIVATE yaml-cpp nlohmann_json::nlohmann_json wmr_warnings)
 # yaml_reader.hpp (header-only) from libs/config
 target_include_directories(wmr_launch PRIVATE ${PROJECT_SOURCE_DIR}/libs/config/include)
 

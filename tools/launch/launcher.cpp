@@ -154,6 +154,7 @@ struct Child {
   std::string name;
   std::string netns_path;  ///< /run/netns/NAME to enter before exec; empty: this one
   bool service = false;    ///< the discovery server: stopped when the others have ended
+  int restarts = 0;        ///< a service is started again when it dies, 10 times at most
   std::string exe;
   std::vector<std::string> argv;
   std::vector<std::string> envp;
@@ -423,7 +424,7 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
     if (d.multi_host()) {
       const auto b = env.find("WMR_BACKEND");
       const std::string backend = b == env.end() || b->second.empty() ? "fastdds" : b->second;
-      if (c.service) {
+      if (c.service && ++c.restarts <= 10) {
         env["WMR_DISCOVERY_SERVER_XML"] = dds_files.at("discovery_server");
       } else if (auto f = dds_files.find(spec.host + "/" + backend); f != dds_files.end()) {
         env["WMR_DDS_PROFILE"] = f->second;
@@ -471,11 +472,12 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
     kill_at = Clock::now() + std::chrono::milliseconds(static_cast<long>(d.grace_s * 1000.0));
   };
 
-  for (auto& c : children) {
+  // Starts `c`; false (and everything is being stopped) if it could not be.
+  auto spawn = [&](Child& c) -> bool {
     int fds[2];
     if (::pipe2(fds, O_CLOEXEC) != 0) {
       stop_all("pipe failed", kComponentDied);
-      break;
+      return false;
     }
     std::vector<char*> argv;
     for (auto& a : c.argv) argv.push_back(a.data());
@@ -516,7 +518,7 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
     if (pid < 0) {
       ::close(fds[0]);
       stop_all(std::string("fork failed: ") + std::strerror(errno), kComponentDied);
-      break;
+      return false;
     }
     ::fcntl(fds[0], F_SETFL, O_NONBLOCK);
     c.pid = pid;
@@ -529,6 +531,10 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
       line += " " + (i == 0 ? fs::path(c.argv[i]).filename().string() : c.argv[i]);
     }
     emit(o, width, "launch", line);
+    return true;
+  };
+  for (auto& c : children) {
+    if (!spawn(c)) break;
   }
 
   for (;;) {
@@ -573,6 +579,16 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
       if (c.fd >= 0) drain(c, o, width);
       emit(o, width, "launch", c.name + " " + describe_status(status));
       if (stopping) continue;
+      if (c.service && ++c.restarts <= 10) {
+        // The discovery server serves the whole deployment: started again at once (the
+        // components already matched keep talking meanwhile; docs/DEPLOYMENT.md).
+        if (c.fd >= 0) ::close(c.fd);
+        c.fd = -1;
+        c.partial.clear();
+        emit(o, width, "launch", "restarting " + c.name);
+        spawn(c);
+        continue;
+      }
       if (c.exit_with) {
         stop_all("end of the task (" + c.name + " exited)",
                  WIFEXITED(status) ? WEXITSTATUS(status) : kComponentDied);

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <nlohmann/json.hpp>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -209,6 +210,21 @@ void NetnsSet::set_rate(const std::string& host, const LinkRate& rate) {
 
 void NetnsSet::set_link(const std::string& host, bool up) {
   must({"ip", "-n", namespace_of(host), "link", "set", "eth0", up ? "up" : "down"});
+}
+
+NetnsSet::LinkBytes NetnsSet::link_bytes(const std::string& host) const {
+  std::string out;
+  const std::vector<std::string> cmd{"ip", "-n", namespace_of(host), "-s", "-j", "link", "show",
+                                     "eth0"};
+  if (run_command(cmd, &out) != 0) {
+    throw std::runtime_error("cannot read the link counters of host " + host + ": " + out);
+  }
+  const auto j = nlohmann::json::parse(out, nullptr, /*allow_exceptions=*/false);
+  if (!j.is_array() || j.empty() || !j[0].contains("stats64")) {
+    throw std::runtime_error("unexpected output of ip -s -j link show: " + out);
+  }
+  const auto& st = j[0]["stats64"];
+  return {st["tx"]["bytes"].get<std::uint64_t>(), st["rx"]["bytes"].get<std::uint64_t>()};
 }
 
 std::vector<std::string> namespaces_with_prefix(const std::string& prefix) {

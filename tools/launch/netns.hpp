@@ -9,6 +9,7 @@
 /// end is `v<i>`. Addresses: the hosts' own, all in one private /24 (10/8, 172.16/12,
 /// 192.168/16).
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -48,6 +49,13 @@ class NetnsSet {
   void set_rate(const std::string& host, const LinkRate& rate);
   /// Takes `host`'s link down (false) or up (true). @throws std::runtime_error.
   void set_link(const std::string& host, bool up);
+
+  /// Bytes sent and received so far on `host`'s link (its eth0). @throws std::runtime_error.
+  struct LinkBytes {
+    std::uint64_t tx = 0;
+    std::uint64_t rx = 0;
+  };
+  [[nodiscard]] LinkBytes link_bytes(const std::string& host) const;
 
   /// The destructor leaves the namespaces (wmr-netns up: they outlive the command).
   void keep() noexcept { made_ = false; }

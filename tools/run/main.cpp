@@ -21,6 +21,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -290,6 +291,11 @@ int run(Options& o) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   const int rc = wmr::launch::run_deployment(d, lo);
+  std::vector<std::pair<std::string, wmr::launch::NetnsSet::LinkBytes>> link_bytes;
+  if (netns) {
+    for (const auto& h : d.hosts) link_bytes.emplace_back(h.name, netns->link_bytes(h.name));
+    netns.reset();  // the namespaces go now, also when the report below fails
+  }
   if (o.driver == "serial" && !o.record.empty()) {
     // The board's trace (its true pose, frames and timings) beside the kept recording.
     std::error_code ec;
@@ -317,6 +323,12 @@ int run(Options& o) {
   std::cout << (o.json ? wmr::report::to_json(r).dump(2) + "\n" : wmr::report::table({r}));
   std::cerr << "wmr run: " << plan.name << " in " << o.mode << " mode, domain " << *lo.domain
             << ": " << r.trace.size() << " periods in " << wall << " s wall\n";
+  for (const auto& [host, b] : link_bytes) {
+    const double periods = std::max<double>(1.0, static_cast<double>(r.trace.size()));
+    std::cerr << "wmr run: host " << host << " link: sent " << b.tx << " B, received " << b.rx
+              << " B (" << static_cast<long>(static_cast<double>(b.tx) / periods) << " + "
+              << static_cast<long>(static_cast<double>(b.rx) / periods) << " B per period)\n";
+  }
   if (r.ok != (rc == 0)) {
     std::cerr << "wmr run: the supervisor's exit code (" << rc
               << ") disagrees with the recording\n";

@@ -147,3 +147,28 @@ set_tests_properties(system.realtime.forward_parking_polar PROPERTIES LABELS "sy
 add_test(NAME system.report_quick COMMAND ${WMR_SYS}/report_quick.sh ${WMR_BIN}
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(system.report_quick PROPERTIES LABELS "system;report" TIMEOUT 300)
+
+# Several machines on this one (docs/DEPLOYMENT.md): three hosts in network namespaces (root only).
+# A lockstep run across them equals wmr sim byte for byte, on Fast DDS, on Cyclone, mixed, and with
+# the Fast DDS discovery server (wmr-run picks a free domain: namespaces wmrn<domain>-*).
+wmr_run_equals_sim(run_equals_sim.netns.eight_matched.supermario 120 0
+                   ${WMR_TASKS}/eight_matched.yaml supermario --hosts netns)
+wmr_run_equals_sim(run_equals_sim.netns.cyclonedds.parallel_parking_dfl.supermario 120 0
+                   ${WMR_TASKS}/parallel_parking_dfl.yaml supermario --hosts netns
+                   --backend cyclonedds)
+wmr_run_equals_sim(run_equals_sim.netns.mixed.eight_offset.supermario 120 0
+                   ${WMR_TASKS}/eight_offset.yaml supermario --hosts netns --backend fastdds
+                   --backend-of robot=cyclonedds --backend-of controller=cyclonedds)
+wmr_run_equals_sim(run_equals_sim.netns.discovery_server.forward_parking_polar.supermario 120 0
+                   ${WMR_TASKS}/forward_parking_polar.yaml supermario --hosts netns
+                   --discovery server)
+# Real time across the hosts, teardown on every exit path, the address allow-list, and what a
+# broken network does (domains 212-217).
+set(d 212)
+foreach(c IN ITEMS realtime teardown allowlist linkdown dsrestart radio)
+  add_test(NAME system.netns.${c}
+           COMMAND ${WMR_SYS}/netns.sh ${WMR_BIN} ${d} ${c} ${WMR_TASKS}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(system.netns.${c} PROPERTIES LABELS "system;netns" TIMEOUT 180)
+  math(EXPR d "${d} + 1")
+endforeach()

@@ -12,6 +12,7 @@ grace_s: 3
 components:
   - name: board
     executable: wmr-board
+    participant: false  # no DDS: the supervisor does not wait for it
     args: [--link, wmr-board.tty, --profile, supermario,
            --initial-pose-from, "${WMR_DEPLOYMENT_DIR}/../tasks/forward_parking_dfl_posture.yaml"]
   - name: recorder

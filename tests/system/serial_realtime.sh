@@ -137,7 +137,7 @@ PY
     # It differs from local_realtime.yaml only in the board entry and the robot's driver.
     extra="$(diff <(grep -v '^#' "$TASKS/../deployments/local_realtime.yaml") \
                   <(grep -v '^#' "$TASKS/../deployments/local_serial.yaml") | grep '^[<>]' \
-      | grep -vE 'name: local_|--deployment, local_|name: board|executable: wmr-board|--link, wmr-board.tty|--initial-pose-from|--driver, (emulator|serial)|--reconnect,' || true)"
+      | grep -vE 'name: local_|--deployment, local_|name: board|executable: wmr-board|participant: false|--link, wmr-board.tty|--initial-pose-from|--driver, (emulator|serial)|--reconnect,' || true)"
     [[ -z "$extra" ]] || fail "local_serial.yaml differs from local_realtime.yaml beyond the driver: $extra"
     ;;
   *) fail "unknown case $CASE" ;;

@@ -103,7 +103,16 @@ wmr::launch::Deployment make_deployment(const Options& o, const wmr::task::Plan&
   d.components.push_back(component("planner", {}));
   d.components.push_back(component("controller", {"--initial-pose", pose}));
   d.components.back().ok_exit = {0, 1};  // 1: a step failed (the supervisor says so too)
-  d.components.push_back(component("supervisor", {o.task_file}, /*exit_with=*/true));
+  std::vector<std::string> supervisor{o.task_file};
+  if (o.mode == "realtime") {
+    // In real time a run that cannot progress (a network that carries too little) would wait
+    // for ever: it fails once the plan's longest possible duration has passed 1.5 times over.
+    double longest = 0.0;
+    for (const auto& s : plan.steps) longest += s.end.max_duration_s;
+    supervisor.insert(supervisor.end(),
+                      {"--wall-timeout-s", wmr::launch::shortest(1.5 * longest + 10.0)});
+  }
+  d.components.push_back(component("supervisor", supervisor, /*exit_with=*/true));
   // The robot starts when its clock has 3 readers (controller, planner, recorder) and its
   // encoders 2 (odometry, recorder): a reader that matched late would miss period 0.
   std::vector<std::string> robot{"--initial-pose",      pose, "--wait-for", "3",
@@ -316,8 +325,19 @@ int run(Options& o) {
               << (rc == wmr::launch::kComponentDied ? " (a component died)" : "") << "\n";
     return rc;
   }
-  auto rebuilt = wmr::run::rebuild(recording, o.robot, plan, config, o.mode == "lockstep",
+  std::optional<wmr::run::Rebuilt> rebuilt_or;
+  try {
+    rebuilt_or = wmr::run::rebuild(recording, o.robot, plan, config, o.mode == "lockstep",
                                    truth_source(o, plan, rec_dir / "board.jsonl"));
+  } catch (const std::exception& e) {
+    if (rc == 0) throw;
+    // The supervisor failed before the task began (it said why above, e.g. a component
+    // never discovered): a failed run, not bad input.
+    std::cerr << "wmr run: the task did not run (" << e.what()
+              << "); the supervisor's error above says why\n";
+    return rc;
+  }
+  auto& rebuilt = *rebuilt_or;
   for (const auto& w : rebuilt.warnings) std::cerr << "wmr run: warning: " << w << "\n";
   const auto& r = rebuilt.result;
   std::cout << (o.json ? wmr::report::to_json(r).dump(2) + "\n" : wmr::report::table({r}));

@@ -26,3 +26,9 @@ if(WMR_BUILD_TESTS)
            COMMAND bash -c "set -eo pipefail; '$<TARGET_FILE:wmr-bench-serial>' --periods 40 --json | /usr/bin/python3 -c \"import json,sys; j=json.load(sys.stdin); ok=all(abs(j[k]['median_diff_percent'])<10 for k in ('report_to_server','command_to_applied')) and j['link']['driver_crc_errors']==0; print(json.dumps(j)); sys.exit(0 if ok else 1)\"")
   set_tests_properties(tools.bench_serial_smoke PROPERTIES LABELS "tools;bench" TIMEOUT 60)
 endif()
+
+# wmr-bench-radio (tools/wmr bench radio, root): can DDS itself cross a 4800 bit/s link? A writer
+# and a reader of wheel commands on two network namespaces with a capped link (radio.sh).
+add_executable(wmr-bench-radio radio.cpp)
+target_link_libraries(wmr-bench-radio PRIVATE wmr_component nlohmann_json::nlohmann_json CLI11::CLI11
+                                              wmr_warnings)

@@ -29,3 +29,22 @@ run "loopback, cyclonedds" --backend cyclonedds
 run "netns peers, fastdds" --hosts netns
 run "netns peers, cyclonedds" --hosts netns --backend cyclonedds
 run "netns discovery server, fastdds" --hosts netns --discovery server
+
+# Discovery traffic: a run of one period (tests/system/tasks/wait_one_period.yaml) is almost only
+# discovery; every byte each host's link carried, both ways, from the namespaces' creation to
+# the end.
+echo
+printf '%-34s %12s  %s\n' "discovery (1-period run)" discovery_s "bytes on each host's link (sent + received)"
+ONE="$(dirname "$0")/../../tests/system/tasks/wait_one_period.yaml"
+discovery() {
+  local label="$1"; shift
+  "$BIN/wmr-run" "$ONE" "$@" --hosts netns > /dev/null 2> "$WORK/err" || {
+    echo "$label: wmr-run failed: $(tail -n 3 "$WORK/err")"; return; }
+  local disc links
+  disc="$(grep -o "all [0-9]* components discovered after [0-9.]* s" "$WORK/err" | awk '{print $6}')"
+  links="$(grep "wmr run: host" "$WORK/err" | sed -E 's/.*host ([a-z]+) link: sent ([0-9]+) B, received ([0-9]+) B.*/\1 \2+\3/' | tr '\n' ' ')"
+  printf '%-34s %12s  %s\n' "$label" "${disc:-?}" "$links"
+}
+discovery "peers, fastdds"
+discovery "peers, cyclonedds" --backend cyclonedds
+discovery "discovery server, fastdds" --discovery server

@@ -92,4 +92,60 @@ wait "$launcher"; rc=$?
 cat "$WORK/int.log"
 [[ $rc -eq 130 ]] || fail "SIGINT gave $rc, expected 130"
 pids_gone "$WORK/int.log" || fail "processes left"
+
+# A multi-host deployment: one host's part, its environment and its generated DDS files.
+cat > "$WORK/hosts.yaml" <<'YAML'
+name: two
+hosts:
+  - {name: robot_pc, address: 10.77.0.1}
+  - {name: desk, address: 10.77.0.2}
+  - {name: spare, address: 10.77.0.3}
+components:
+  - name: probe
+    host: desk
+    executable: sh
+    args: [-c, 'echo "env $WMR_COMPONENT@$WMR_HOST expect=$WMR_EXPECT allow=$WMR_DDS_ALLOW"; grep -c "<address>10.77.0.2</address>" "$WMR_DDS_PROFILE"']
+  - name: robot
+    host: robot_pc
+    executable: sh
+    args: [-c, "echo robot ran"]
+YAML
+out="$("$BIN/wmr-launch" "$WORK/hosts.yaml" 2>&1)"; rc=$?
+echo "no --host: exit $rc: $out"
+[[ $rc -eq 2 ]] || fail "a multi-host deployment without --host gave $rc"
+grep -q "robot_pc: robot; desk: probe; spare: nothing" <<<"$out" || fail "the hosts' parts not listed: $out"
+out="$("$BIN/wmr-launch" "$WORK/hosts.yaml" --host nowhere 2>&1)"; rc=$?
+[[ $rc -eq 2 ]] && grep -q "no host 'nowhere' (its hosts: robot_pc, desk, spare)" <<<"$out" ||
+  fail "an unknown host: exit $rc: $out"
+out="$("$BIN/wmr-launch" "$WORK/hosts.yaml" --host spare 2>&1)"; rc=$?
+[[ $rc -eq 2 ]] && grep -q "host spare runs no component of deployment two" <<<"$out" ||
+  fail "a host with nothing to run: exit $rc: $out"
+out="$("$BIN/wmr-launch" "$WORK/hosts.yaml" --host desk 2>&1)"; rc=$?
+echo "--host desk: exit $rc: $out"
+[[ $rc -eq 0 ]] || fail "--host desk gave $rc"
+grep -q "robot ran" <<<"$out" && fail "--host desk ran the robot_pc's component"
+grep -q "env probe@desk expect=probe@desk,robot@robot_pc allow=10.77.0.1,10.77.0.2,10.77.0.3" <<<"$out" ||
+  fail "the component's environment: $out"
+# The Fast DDS file binds 10.77.0.2 (whitelist + metatraffic) and peers with it (3 times in all).
+grep -q "^probe *| 3$" <<<"$out" || fail "the generated Fast DDS file of desk: $out"
+fast="$("$BIN/wmr-launch" "$WORK/hosts.yaml" --host desk --print-dds fastdds)"
+for want in "<interfaceWhiteList><address>10.77.0.2</address>" "<useBuiltinTransports>false" \
+            "<initialPeersList><locator><udpv4><address>10.77.0.1</address></udpv4></locator><locator><udpv4><address>10.77.0.2</address>"; do
+  grep -qF "$want" <<<"$fast" || fail "fastdds file of desk lacks $want: $fast"
+done
+grep -qi "multicast" <<<"$fast" && fail "the fastdds file names multicast"
+cyc="$("$BIN/wmr-launch" "$WORK/hosts.yaml" --host desk --print-dds cyclonedds)"
+for want in '<NetworkInterface address="10.77.0.2" />' "<AllowMulticast>false</AllowMulticast>" \
+            '<Peer address="10.77.0.3" />'; do
+  grep -qF "$want" <<<"$cyc" || fail "cyclonedds file of desk lacks $want: $cyc"
+done
+sed 's/^components:/discovery_server: {host: desk}\ncomponents:/' "$WORK/hosts.yaml" |
+  sed 's/    host: desk/    host: desk\n    backend: cyclonedds/' > "$WORK/ds.yaml"
+out="$("$BIN/wmr-launch" "$WORK/ds.yaml" --check 2>&1)"; rc=$?
+[[ $rc -eq 2 ]] && grep -q "cannot be a client of the Fast DDS discovery server" <<<"$out" ||
+  fail "cyclonedds with a discovery server: exit $rc: $out"
+sed 's/    host: desk/    host: lab/' "$WORK/hosts.yaml" > "$WORK/nohost.yaml"
+out="$("$BIN/wmr-launch" "$WORK/nohost.yaml" --check 2>&1)"; rc=$?
+[[ $rc -eq 2 ]] && grep -q "nohost.yaml:8: probe.host 'lab' is not one of the hosts" <<<"$out" ||
+  fail "a component on an unknown host: exit $rc: $out"
 echo OK

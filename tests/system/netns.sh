@@ -8,7 +8,8 @@
 #   teardown   the namespaces go after a failed run, after SIGINT, and (wmr-netns down) after
 #              SIGKILL of the run
 #   allowlist  a deployment naming a wildcard, a multicast address, or an address its host does
-#              not have: each refused with its message
+#              not have: each refused with its message; a Cyclone component on a host with
+#              another network names it (Cyclone 0.10 receives on 0.0.0.0)
 #   linkdown   the robot's link down for 1 s mid-run: the wheels stop (watchdog, 3 periods), the
 #              run resumes and reaches its goal
 #   dsrestart  the discovery server killed mid-run: restarted by the launcher, the run goes on
@@ -147,6 +148,25 @@ EOF
       fail "the robot did not refuse 10.77.0.5: $out"
     grep -q "controller .*breaks the address guard" <<<"$out" &&
       fail "the controller refused its own, correct address: $out"
+    # What the guard cannot close: a Cyclone participant receives on every address of its
+    # host (0.0.0.0). A host with another network: the Cyclone component says so, naming it;
+    # the Fast DDS one binds its own address only and says nothing.
+    ip -n "$PREFIX-robot" link add extra0 type veth peer name extra1 &&
+      ip -n "$PREFIX-robot" addr add 192.168.77.1/24 dev extra0 &&
+      ip -n "$PREFIX-robot" link set extra0 up || fail "cannot add a second network to the robot"
+    deployment 10.77.0.1 | sed 's/executable: wmr-robot,/executable: wmr-robot, backend: cyclonedds,/' \
+      > "$WORK/exposed.yaml"
+    "$BIN/wmr-launch" "$WORK/exposed.yaml" --netns "$PREFIX" --domain "$DOMAIN" > "$WORK/err" 2>&1 &
+    RUN_PID=$!
+    wait_for_line "$WORK/err" 30 "robot .*backend cyclonedds"
+    wait_for_line "$WORK/err" 30 "controller .*backend fastdds"
+    kill -INT "$RUN_PID"
+    finish_run
+    grep "receives on every address" "$WORK/err"
+    grep -q "robot .*receives on every address of this machine, also on 192.168.77.1 (extra0)" \
+      "$WORK/err" || fail "the Cyclone robot did not name the other network: $(cat "$WORK/err")"
+    grep -q "controller .*receives on every address" "$WORK/err" &&
+      fail "the Fast DDS controller claimed an exposure"
     "$BIN/wmr-netns" down "$PREFIX"
     no_leftovers "after the allow-list cases"
     ;;

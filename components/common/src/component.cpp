@@ -234,6 +234,15 @@ int run_main(std::string_view component, int argc, char** argv,
     ctx.run_config =
         config::build_run_config(ctx.options.profile, ctx.options.seed, ctx.options.sets);
     ctx.participant = make_participant(ctx.options, name);
+    if (const auto exposed = ctx.participant->exposed_addresses(); !exposed.empty()) {
+      std::string list;
+      for (const auto& a : exposed) list += (list.empty() ? "" : ", ") + a;
+      log->warn(
+          "Cyclone DDS 0.10 receives on every address of this machine, also on {}, which the "
+          "deployment does not use; on a machine with other networks use the fastdds backend "
+          "or a firewall (docs/BUS.md)",
+          list);
+    }
     install_stop_handlers();
     log->info("{} mode, profile {}, seed {}, backend {}, domain {}", to_string(ctx.options.mode),
               ctx.options.profile, ctx.options.seed, ctx.participant->backend(),

@@ -140,6 +140,16 @@ class CycloneParticipant final : public Participant {
   [[nodiscard]] std::string_view backend() const noexcept override { return "cyclonedds"; }
   [[nodiscard]] std::uint32_t domain_id() const noexcept override { return options_.domain_id; }
   [[nodiscard]] std::vector<std::string> qos_profiles() const override { return names_; }
+  [[nodiscard]] std::vector<std::string> exposed_addresses() const override {
+    std::vector<std::string> out;
+    for (const auto& l : internal::local_addresses()) {
+      if (internal::is_loopback(l.address)) continue;
+      const auto& allowed = options_.allowed_addresses;
+      if (std::find(allowed.begin(), allowed.end(), l.address) != allowed.end()) continue;
+      out.push_back(l.address + " (" + l.interface + ")");
+    }
+    return out;
+  }
   [[nodiscard]] std::vector<std::string> remote_participants() const override {
     // The DCPSParticipant builtin topic keeps one instance per participant: read them all.
     std::vector<std::string> out;

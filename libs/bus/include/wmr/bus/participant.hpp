@@ -160,6 +160,11 @@ class Participant : public std::enable_shared_from_this<Participant> {
   /// and not gone, of either vendor, sorted; a name shared by several appears once per
   /// participant.
   [[nodiscard]] virtual std::vector<std::string> remote_participants() const = 0;
+  /// Addresses of this machine, beyond loopback and the allowed ones, on which this participant
+  /// receives all the same, as "address (interface)": Cyclone DDS 0.10 binds its receive sockets
+  /// to 0.0.0.0 whatever its configuration (docs/BUS.md). Empty for Fast DDS, which binds only
+  /// the whitelisted address.
+  [[nodiscard]] virtual std::vector<std::string> exposed_addresses() const { return {}; }
 
   /// For Writer<T>/Reader<T>.
   /// @throws std::invalid_argument for an unknown QoS profile (the message lists the known ones)

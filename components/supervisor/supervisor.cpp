@@ -1,7 +1,6 @@
 #include "supervisor.hpp"
 
 #include <algorithm>
-
 #include <stdexcept>
 
 #include "wmr/component/convert.hpp"

@@ -119,5 +119,7 @@ int main(int argc, char** argv) {
             ->check(CLI::Range(1.0, 3600.0))
             ->capture_default_str();
       },
-      [&](wmr::component::Context& ctx) { return o.role == "writer" ? writer(ctx, o) : reader(ctx, o); });
+      [&](wmr::component::Context& ctx) {
+        return o.role == "writer" ? writer(ctx, o) : reader(ctx, o);
+      });
 }

@@ -23,8 +23,7 @@ std::string fastdds_file(const std::string& comment, const std::string& profile,
   x += "<dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\">\n  <profiles>\n";
   x += "    <transport_descriptors>\n      <transport_descriptor>\n";
   x += "        <transport_id>udp_host</transport_id>\n        <type>UDPv4</type>\n";
-  x += "        <maxInitialPeersRange>" + std::to_string(peers_range) +
-       "</maxInitialPeersRange>\n";
+  x += "        <maxInitialPeersRange>" + std::to_string(peers_range) + "</maxInitialPeersRange>\n";
   x += "        <interfaceWhiteList><address>" + address + "</address></interfaceWhiteList>\n";
   x += "      </transport_descriptor>\n    </transport_descriptors>\n";
   x += "    <participant profile_name=\"" + profile + "\" is_default_profile=\"true\">\n";
@@ -69,8 +68,8 @@ std::string fastdds_profile_xml(const Deployment& d, const HostSpec& host) {
     builtin += "          <discovery_config>\n";
     builtin += "            <discoveryProtocol>SUPER_CLIENT</discoveryProtocol>\n";
     builtin += "            <discoveryServersList>\n";
-    builtin += "              <RemoteServer prefix=\"" + std::string(kDiscoveryServerPrefix) +
-               "\">\n";
+    builtin +=
+        "              <RemoteServer prefix=\"" + std::string(kDiscoveryServerPrefix) + "\">\n";
     builtin += "                <metatrafficUnicastLocatorList>" +
                udp_locator(server.address, d.discovery_server->port) +
                "</metatrafficUnicastLocatorList>\n";
@@ -109,8 +108,9 @@ std::string cyclonedds_config_xml(const Deployment& d, const HostSpec& host) {
        "</MaxAutoParticipantIndex>\n      <Peers>\n";
   for (const auto& h : d.hosts) x += "        <Peer address=\"" + h.address + "\" />\n";
   x += "      </Peers>\n    </Discovery>\n";
-  x += "    <Tracing>\n      <Verbosity>warning</Verbosity>\n      <OutputFile>stderr</OutputFile>\n"
-       "    </Tracing>\n";
+  x +=
+      "    <Tracing>\n      <Verbosity>warning</Verbosity>\n      <OutputFile>stderr</OutputFile>\n"
+      "    </Tracing>\n";
   x += "  </Domain>\n</CycloneDDS>\n";
   return x;
 }

@@ -159,10 +159,11 @@ class Reader : public config::YamlReader<DeploymentError> {
       for (std::size_t i = 0; i < hosts.size(); ++i) {
         HostSpec h = host(hosts[i], i);
         for (const auto& other : d.hosts) {
-          if (other.name == h.name) fail(hosts[i]["name"], "host name '" + h.name + "' is used twice");
+          if (other.name == h.name)
+            fail(hosts[i]["name"], "host name '" + h.name + "' is used twice");
           if (other.address == h.address) {
-            fail(hosts[i]["address"], "hosts " + other.name + " and " + h.name +
-                                          " have the same address " + h.address);
+            fail(hosts[i]["address"],
+                 "hosts " + other.name + " and " + h.name + " have the same address " + h.address);
           }
         }
         d.hosts.push_back(std::move(h));
@@ -203,12 +204,12 @@ class Reader : public config::YamlReader<DeploymentError> {
       }
       if (c.exit_with) ++exit_with;
       if (d.hosts.empty() && !c.host.empty()) {
-        fail(list[i]["host"], c.name + ".host '" + c.host +
-                                  "': the deployment names no hosts (add a 'hosts' list)");
+        fail(list[i]["host"],
+             c.name + ".host '" + c.host + "': the deployment names no hosts (add a 'hosts' list)");
       }
       if (!d.hosts.empty() && c.host.empty()) {
-        fail(list[i], c.name + ": 'host' is required in a deployment with hosts (" +
-                          host_names(d) + ")");
+        fail(list[i],
+             c.name + ": 'host' is required in a deployment with hosts (" + host_names(d) + ")");
       }
       if (!c.host.empty() && !has_host(d, c.host)) {
         fail(list[i]["host"],

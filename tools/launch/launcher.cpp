@@ -1,11 +1,10 @@
 #include "launch/launcher.hpp"
 
-#include <sched.h>
-
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <poll.h>
+#include <sched.h>
 #include <sys/file.h>
 #include <sys/prctl.h>
 #include <sys/socket.h>
@@ -20,11 +19,11 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
+#include <optional>
 #include <set>
 #include <system_error>
 #include <thread>
-#include <fstream>
-#include <optional>
 #include <vector>
 
 #include "launch/dds_config.hpp"
@@ -313,7 +312,8 @@ std::vector<ComponentSpec> components_to_run(const Deployment& d, const LaunchOp
                             " names no hosts (it runs on this machine only)");
     }
     if (!o.netns_of.empty()) {
-      throw DeploymentError("deployment " + d.name + " names no hosts: nothing to put in network "
+      throw DeploymentError("deployment " + d.name +
+                            " names no hosts: nothing to put in network "
                             "namespaces");
     }
     return d.components;
@@ -429,8 +429,8 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
       } else if (auto f = dds_files.find(spec.host + "/" + backend); f != dds_files.end()) {
         env["WMR_DDS_PROFILE"] = f->second;
       } else {
-        throw DeploymentError(spec.name + ": backend " + backend +
-                              " cannot join deployment " + d.name +
+        throw DeploymentError(spec.name + ": backend " + backend + " cannot join deployment " +
+                              d.name +
                               " (Cyclone DDS cannot be a client of the Fast DDS discovery "
                               "server)");
       }
@@ -498,8 +498,8 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
       if (!c.netns_path.empty()) {
         const int ns = ::open(c.netns_path.c_str(), O_RDONLY | O_CLOEXEC);
         if (ns < 0 || ::setns(ns, CLONE_NEWNET) != 0) {
-          const std::string msg = "cannot enter network namespace " + c.netns_path + ": " +
-                                  std::strerror(errno) + "\n";
+          const std::string msg =
+              "cannot enter network namespace " + c.netns_path + ": " + std::strerror(errno) + "\n";
           [[maybe_unused]] const auto n = ::write(2, msg.data(), msg.size());
           ::_exit(127);
         }
@@ -524,9 +524,9 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
     c.pid = pid;
     c.fd = fds[0];
     c.running = true;
-    std::string line = "started " + c.name + " (pid " + std::to_string(pid) + ")" +
-                       (c.netns_path.empty() ? "" : " in " + fs::path(c.netns_path).filename().string()) +
-                       ":";
+    std::string line =
+        "started " + c.name + " (pid " + std::to_string(pid) + ")" +
+        (c.netns_path.empty() ? "" : " in " + fs::path(c.netns_path).filename().string()) + ":";
     for (std::size_t i = 0; i < c.argv.size(); ++i) {
       line += " " + (i == 0 ? fs::path(c.argv[i]).filename().string() : c.argv[i]);
     }
@@ -605,9 +605,8 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
     }
     if (!stopping) {
       // The discovery server serves the others: once they have all ended, it is stopped.
-      const bool others_running = std::any_of(children.begin(), children.end(), [](const Child& c) {
-        return c.running && !c.service;
-      });
+      const bool others_running = std::any_of(
+          children.begin(), children.end(), [](const Child& c) { return c.running && !c.service; });
       const bool services_running = std::any_of(
           children.begin(), children.end(), [](const Child& c) { return c.running && c.service; });
       if (!others_running && services_running) {

@@ -34,8 +34,8 @@ int main(int argc, char** argv) {
   app.add_option("--backend", backend, "backend of every component (WMR_BACKEND)")
       ->check(CLI::IsMember({"fastdds", "cyclonedds"}));
   app.add_option("--backend-of", backend_of, "NAME=BACKEND: one component's backend (repeatable)");
-  auto* host_opt = app.add_option("--host", host,
-                                  "a multi-host deployment: start this host's part only");
+  auto* host_opt =
+      app.add_option("--host", host, "a multi-host deployment: start this host's part only");
   app.add_option("--netns", netns,
                  "a multi-host deployment: start every host's part, host H in network namespace "
                  "PREFIX-H (wmr-netns up PREFIX --deployment FILE)")

@@ -7,9 +7,9 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <nlohmann/json.hpp>
 #include <cmath>
 #include <cstring>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 
@@ -214,8 +214,8 @@ void NetnsSet::set_link(const std::string& host, bool up) {
 
 NetnsSet::LinkBytes NetnsSet::link_bytes(const std::string& host) const {
   std::string out;
-  const std::vector<std::string> cmd{"ip", "-n", namespace_of(host), "-s", "-j", "link", "show",
-                                     "eth0"};
+  const std::vector<std::string> cmd{"ip",   "-n",  namespace_of(host), "-s", "-j", "link",
+                                     "show", "eth0"};
   if (run_command(cmd, &out) != 0) {
     throw std::runtime_error("cannot read the link counters of host " + host + ": " + out);
   }

@@ -10,7 +10,8 @@
 //   wmr-run TASK_FILE --from-recording FILE.db [same options as the run]
 //
 // --hosts netns: the same processes on three hosts, each a network namespace of this machine with
-// a private address, joined by a bridge (docs/DEPLOYMENT.md); the namespaces are removed at the end.
+// a private address, joined by a bridge (docs/DEPLOYMENT.md); the namespaces are removed at the
+// end.
 // --driver serial: the robot process drives the wheel boards of `wmr-board` over a fresh pty
 // (docs/DRIVERS.md); the board's trace gives the truth columns (a real robot has no ground truth).
 // Domain: --domain, else $WMR_DOMAIN, else a free one (150..199, its ports unused, held by a lock
@@ -62,9 +63,9 @@ struct Options {
   std::string robot = "mario";
   bool quiet = false;
   double grace_s = 3.0;
-  std::string hosts = "local";            ///< local | netns
-  std::string discovery = "peers";        ///< peers | server (Fast DDS discovery server)
-  std::vector<std::string> host_rates;    ///< --host-rate HOST=RATE (netns)
+  std::string hosts = "local";          ///< local | netns
+  std::string discovery = "peers";      ///< peers | server (Fast DDS discovery server)
+  std::vector<std::string> host_rates;  ///< --host-rate HOST=RATE (netns)
 };
 
 /// --hosts netns: the three machines of a lab set-up, in network namespaces of this one.
@@ -148,9 +149,9 @@ wmr::launch::Deployment make_deployment(const Options& o, const wmr::task::Plan&
     // the recorder on a third.
     d.hosts = kNetnsHosts;
     for (auto& c : d.components) {
-      c.host = c.name == "robot" || c.name == "board"                              ? "robot"
-               : c.name == "supervisor" || c.name == "recorder"                    ? "ops"
-                                                                                   : "control";
+      c.host = c.name == "robot" || c.name == "board"           ? "robot"
+               : c.name == "supervisor" || c.name == "recorder" ? "ops"
+                                                                : "control";
     }
     if (o.discovery == "server") d.discovery_server = wmr::launch::DiscoveryServerSpec{"control"};
   }

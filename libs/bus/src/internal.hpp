@@ -24,7 +24,7 @@ struct ResolvedOptions {
   std::string dds_profile_file;     ///< path, exists
   bool default_dds_profile = true;  ///< dds_profile_file is the loopback default
   std::string participant_profile;
-  std::string qos_file;  ///< path, exists
+  std::string qos_file;                        ///< path, exists
   std::vector<std::string> allowed_addresses;  ///< beyond loopback (ParticipantOptions)
 };
 

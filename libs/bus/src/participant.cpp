@@ -7,9 +7,9 @@
 #include <netinet/in.h>
 #include <tinyxml2.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
-#include <algorithm>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -309,12 +309,14 @@ std::vector<std::string> cyclonedds_address_violations(const std::string& xml_te
       const char* address = ni->Attribute("address");
       const std::string why = name != nullptr ? policy.check_interface(name)
                                               : policy.check_bind(address ? address : "");
-      if (!why.empty()) v.push_back("Domain " + id + ": General/Interfaces/NetworkInterface: " + why);
+      if (!why.empty())
+        v.push_back("Domain " + id + ": General/Interfaces/NetworkInterface: " + why);
     }
     if (const auto* legacy = child(general, "NetworkInterfaceAddress")) {
       ++count;
       const std::string a = text_of(legacy);
-      const std::string why = ipv4(a) || a.empty() ? policy.check_bind(a) : policy.check_interface(a);
+      const std::string why =
+          ipv4(a) || a.empty() ? policy.check_bind(a) : policy.check_interface(a);
       if (!why.empty()) v.push_back("Domain " + id + ": General/NetworkInterfaceAddress: " + why);
     }
     if (count == 0) {
@@ -348,8 +350,8 @@ void enforce_addresses(const std::vector<std::string>& violations, const Resolve
   throw std::invalid_argument(
       "DDS profile file '" + o.dds_profile_file + "'" +
       (o.participant_profile.empty() ? "" : " (profile '" + o.participant_profile + "')") +
-      " breaks the address guard: " + join(violations, "; ") + ". Allowed: " +
-      policy.allowed_text() +
+      " breaks the address guard: " + join(violations, "; ") +
+      ". Allowed: " + policy.allowed_text() +
       (o.allowed_addresses.empty()
            ? " (DDS stays on this machine unless a multi-host deployment names its hosts' "
              "addresses: allowed_addresses, --allow-address, WMR_DDS_ALLOW; docs/DEPLOYMENT.md)"

@@ -454,7 +454,8 @@ TEST(BusErrors, AllowListRefusesForeignInterfaceWildcardAndMulticast) {
            bind +
            "</address></interfaceWhiteList></transport_descriptor></transport_descriptors>"
            "<participant profile_name=\"" +
-           name + "\"><rtps><useBuiltinTransports>false"
+           name +
+           "\"><rtps><useBuiltinTransports>false"
            "</useBuiltinTransports><userTransports><transport_id>u</transport_id></userTransports>"
            "<builtin><metatrafficUnicastLocatorList><locator><udpv4><address>" +
            bind + "</address></udpv4></locator></metatrafficUnicastLocatorList>" + extra +
@@ -481,13 +482,14 @@ TEST(BusErrors, AllowListRefusesForeignInterfaceWildcardAndMulticast) {
                                 "'10.99.0.1' is not an address of this machine"},
                                {fast_xml("127.0.0.1", "0.0.0.0", ""), "wildcard"},
                                {fast_xml("127.0.0.1", "127.0.0.1", mcast), "multicast"},
-                               {fast_xml("127.0.0.1", "10.99.0.7", ""), "'10.99.0.7' is not allowed"}}
-           : std::vector<Case>{{cyclone_xml("10.99.0.1", "127.0.0.1", "false"),
-                                "'10.99.0.1' is not an address of this machine"},
-                               {cyclone_xml("127.0.0.1", "0.0.0.0", "false"), "wildcard"},
-                               {cyclone_xml("127.0.0.1", "127.0.0.1", "true"), "AllowMulticast"},
-                               {cyclone_xml("127.0.0.1", "10.99.0.7", "false"),
-                                "'10.99.0.7' is not allowed"}};
+                               {fast_xml("127.0.0.1", "10.99.0.7", ""),
+                                "'10.99.0.7' is not allowed"}}
+           : std::vector<Case>{
+                 {cyclone_xml("10.99.0.1", "127.0.0.1", "false"),
+                  "'10.99.0.1' is not an address of this machine"},
+                 {cyclone_xml("127.0.0.1", "0.0.0.0", "false"), "wildcard"},
+                 {cyclone_xml("127.0.0.1", "127.0.0.1", "true"), "AllowMulticast"},
+                 {cyclone_xml("127.0.0.1", "10.99.0.7", "false"), "'10.99.0.7' is not allowed"}};
   int i = 0;
   for (const auto& c : cases) {
     SCOPED_TRACE(c.expected);

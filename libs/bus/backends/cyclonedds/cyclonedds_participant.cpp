@@ -101,10 +101,10 @@ class CycloneParticipant final : public Participant {
  public:
   explicit CycloneParticipant(const internal::ResolvedOptions& o) : options_(o) {
     const std::string xml = internal::read_file(o.dds_profile_file, "DDS profile file");
-    internal::enforce_addresses(
-        internal::cyclonedds_address_violations(
-            xml, o.dds_profile_file, internal::AddressPolicy::for_this_machine(o.allowed_addresses)),
-        o);
+    internal::enforce_addresses(internal::cyclonedds_address_violations(
+                                    xml, o.dds_profile_file,
+                                    internal::AddressPolicy::for_this_machine(o.allowed_addresses)),
+                                o);
     for (auto& p : internal::load_qos_yaml(o.qos_file)) {
       names_.push_back(p.name);
       profiles_.emplace(p.name, std::move(p));
@@ -125,8 +125,8 @@ class CycloneParticipant final : public Participant {
     subscriptions_ =
         dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, l);
     dds_delete_listener(l);
-    participants_ = dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr,
-                                      nullptr);
+    participants_ =
+        dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr, nullptr);
     if (dds_get_guid(participant_, &guid_) != DDS_RETCODE_OK) guid_ = {};
   }
   ~CycloneParticipant() override {

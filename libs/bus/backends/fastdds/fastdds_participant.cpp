@@ -196,8 +196,8 @@ class FastParticipant final : public Participant, private dds::DomainParticipant
     internal::TopicEndpoints endpoints;
   };
 
-  void on_participant_discovery(dds::DomainParticipant*,
-                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+  void on_participant_discovery(
+      dds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using S = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
     std::ostringstream id;
     id << info.info.m_guid;

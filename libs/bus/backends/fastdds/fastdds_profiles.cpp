@@ -101,7 +101,8 @@ void check_transport(const std::shared_ptr<rtps::TransportDescriptorInterface>& 
     }
     return;
   }
-  v.emplace_back("a user transport of unknown kind (the guard cannot tell which addresses it uses)");
+  v.emplace_back(
+      "a user transport of unknown kind (the guard cannot tell which addresses it uses)");
 }
 
 }  // namespace
@@ -140,8 +141,8 @@ std::vector<std::string> address_violations(const dds::DomainParticipantQos& qos
   for (const auto& server : b.discovery_config.m_DiscoveryServers) {
     check_locators(server.metatrafficUnicastLocatorList, "a discovery server", Use::kPeer, policy,
                    v);
-    check_no_multicast(server.metatrafficMulticastLocatorList, "a discovery server's multicast list",
-                       v);
+    check_no_multicast(server.metatrafficMulticastLocatorList,
+                       "a discovery server's multicast list", v);
   }
   check_locators(qos.wire_protocol().default_unicast_locator_list, "defaultUnicastLocatorList",
                  Use::kBind, policy, v);

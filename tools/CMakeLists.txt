@@ -26,6 +26,7 @@ endif()
 add_subdirectory(bench)
 
 if(WMR_BUILD_TESTS)
+  add_subdirectory(test)  # input checks of the tools (no DDS)
   # The figure set of a run: 6 figures x (PNG, SVG), each PNG with real content.
   add_test(NAME plot_figures
            COMMAND bash -c "set -e; d=$(mktemp -d); trap 'rm -rf $d' EXIT

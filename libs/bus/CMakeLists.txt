@@ -30,6 +30,8 @@ target_include_directories(wmr_bus_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_compile_definitions(wmr_bus_common PRIVATE WMR_BUS_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 target_link_libraries(wmr_bus_common PUBLIC Threads::Threads
                                      PRIVATE yaml-cpp tinyxml2::tinyxml2 wmr_warnings)
+# yaml_reader.hpp (header-only) from libs/config: one duplicate-key check for every YAML file
+target_include_directories(wmr_bus_common PRIVATE ${PROJECT_SOURCE_DIR}/libs/config/include)
 
 set(WMR_BUS_BACKENDS "")
 if(WMR_BUS_FASTDDS)

@@ -70,11 +70,7 @@ class Reader : public config::YamlReader<DeploymentError> {
       if (!codes.IsSequence()) fail(codes, c.name + ".ok_exit must be a list of exit codes");
       c.ok_exit.clear();
       for (const auto& code : codes) {
-        int v = -1;
-        if (!code.IsScalar() || !YAML::convert<int>::decode(code, v) || v < 0 || v > 255) {
-          fail(code, c.name + ".ok_exit: expected exit codes 0..255");
-        }
-        c.ok_exit.push_back(v);
+        c.ok_exit.push_back(static_cast<int>(integer(code, c.name + ".ok_exit item", 0, 255)));
       }
     }
     return c;
@@ -87,12 +83,7 @@ class Reader : public config::YamlReader<DeploymentError> {
     Deployment d;
     d.name = root["name"] ? text(root["name"], "name") : default_name;
     if (root["domain"]) {
-      long v = -1;
-      if (!root["domain"].IsScalar() || !YAML::convert<long>::decode(root["domain"], v) || v < 0 ||
-          v > 232) {
-        fail(root["domain"], "domain must be a DDS domain id 0..232");
-      }
-      d.domain = static_cast<unsigned>(v);
+      d.domain = static_cast<unsigned>(integer(root["domain"], "domain (a DDS domain id)", 0, 232));
     }
     if (root["backend"]) d.backend = backend(root["backend"], "backend");
     if (root["grace_s"]) {
@@ -133,7 +124,9 @@ Deployment parse_deployment(const std::string& yaml_text, const std::string& ori
   } catch (const YAML::Exception& e) {
     throw DeploymentError(origin + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
-  return Reader(origin).deployment(root, std::filesystem::path(origin).stem().string());
+  const Reader reader(origin);
+  reader.check_document(root);
+  return reader.deployment(root, std::filesystem::path(origin).stem().string());
 }
 
 Deployment load_deployment(const std::filesystem::path& path) {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "internal.hpp"
+#include "wmr/config/yaml_reader.hpp"
 
 namespace wmr::bus::internal {
 
@@ -143,6 +144,8 @@ std::vector<QosProfile> load_qos_yaml(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument("QoS profile file '" + path + "': malformed YAML: " + e.what());
   }
+  // Duplicate keys (a profile or a policy given twice) refused with both lines.
+  config::YamlReader<std::invalid_argument>("QoS profile file '" + path + "'").check_document(root);
   if (!root.IsMap()) fail(path, root, "expected a map with 'version' and 'profiles'");
   std::vector<QosProfile> out;
   bool have_version = false;

@@ -168,6 +168,27 @@ TEST(BusProfiles, BadYamlValuesAreNamed) {
             std::string::npos);
 }
 
+TEST(BusProfiles, DuplicateYamlKeysAreRefusedWithBothLines) {
+  const auto error_of = [](const std::string& text) {
+    const TempFile f("q.yaml", text);
+    try {
+      internal::load_qos_yaml(f.path());
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  // A policy given twice: the loop over the map would apply both, the last winning.
+  const auto policy = error_of("version: 1\nprofiles:\n  r:\n    depth: 1\n    depth: 5\n");
+  EXPECT_NE(policy.find(":5: duplicate key 'depth' (first at line 4, again at line 5)"),
+            std::string::npos)
+      << policy;
+  // A profile given twice: both would be returned, and which one a participant uses is luck.
+  const auto profile = error_of("version: 1\nprofiles:\n  r: {depth: 1}\n  r: {depth: 2}\n");
+  EXPECT_NE(profile.find("duplicate key 'r' (first at line 3, again at line 4)"), std::string::npos)
+      << profile;
+}
+
 TEST(BusProfiles, MalformedXmlNamesTheLine) {
   try {
     internal::check_xml_well_formed("<dds>\n<profiles>\n</dds>\n", "f.xml", "QoS profile file");

@@ -34,6 +34,17 @@ class Reader : public YamlReader<TaskFileError> {
     return out;
   }
 
+  /// A step duration in seconds: > 0 and at most task::kMaxStepDurationS (with this line).
+  double duration(const YAML::Node& n, const std::string& what) const {
+    const double v = number(n, what);
+    if (!(v > 0.0)) fail(n, what + " = " + n.Scalar() + ": expected > 0 s");
+    if (v > task::kMaxStepDurationS) {
+      fail(n, what + " = " + n.Scalar() + ": expected at most " +
+                  format_number(task::kMaxStepDurationS) + " s (one day)");
+    }
+    return v;
+  }
+
   trajectory::TrajectorySpec trajectory(const YAML::Node& n) const {
     only_keys(n, {"path", "timing", "params", "waypoints", "backward"}, "track");
     trajectory::TrajectorySpec spec;
@@ -72,7 +83,7 @@ class Reader : public YamlReader<TaskFileError> {
     }
     if (n["wait"]) {
       s.kind = task::StepKind::kWait;
-      s.end.max_duration_s = number(n["wait"], "wait (s)");
+      s.end.max_duration_s = duration(n["wait"], "wait (s)");
       if (s.label.empty()) s.label = "wait";
       for (const char* k : {"law", "params", "xi0", "until", "timeout_s", "duration_s"}) {
         if (n[k]) fail(n[k], std::string("'") + k + "' does not apply to a wait step");
@@ -94,7 +105,7 @@ class Reader : public YamlReader<TaskFileError> {
       } catch (const std::invalid_argument& e) {
         fail(n["track"], e.what());
       }
-      if (n["duration_s"]) s.end.max_duration_s = number(n["duration_s"], "duration_s");
+      if (n["duration_s"]) s.end.max_duration_s = duration(n["duration_s"], "duration_s");
       if (n["timeout_s"]) fail(n["timeout_s"], "a track step takes duration_s, not timeout_s");
       if (s.label.empty()) s.label = "track " + s.trajectory.path;
     } else {
@@ -112,12 +123,12 @@ class Reader : public YamlReader<TaskFileError> {
         }
         if (!n["timeout_s"])
           fail(n, "a step with 'until' needs timeout_s (what if it never holds?)");
-        s.end.max_duration_s = number(n["timeout_s"], "timeout_s");
+        s.end.max_duration_s = duration(n["timeout_s"], "timeout_s");
         s.end.timeout_fails = true;
       } else {
         if (!n["duration_s"])
           fail(n, "a posture step needs 'until' (with timeout_s) or duration_s");
-        s.end.max_duration_s = number(n["duration_s"], "duration_s");
+        s.end.max_duration_s = duration(n["duration_s"], "duration_s");
       }
       if (s.label.empty()) s.label = "posture";
     }
@@ -137,6 +148,7 @@ task::Plan parse_task(const std::string& yaml_text, const std::string& origin) {
   }
   if (!root.IsMap()) throw TaskFileError(origin + ":1: a task file is a mapping with 'steps'");
   try {
+    r.check_document(root);
     r.only_keys(root, {"name", "description", "initial_pose", "steps"}, "the task file");
     task::Plan plan;
     plan.name =

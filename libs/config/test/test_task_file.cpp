@@ -77,6 +77,37 @@ TEST(TaskFile, MalformedFilesAreRefusedWithLineAndReason) {
   expect_error("steps:\n  - wait: two\n", "must be a number", 2);
 }
 
+TEST(TaskFile, DuplicateKeysAreRefusedWithBothLines) {
+  // In a step: yaml-cpp keeps both, n["law"] would take the first.
+  expect_error(
+      "steps:\n  - posture: [0, 0, 0]\n    law: polar\n    law: dfl_posture\n"
+      "    duration_s: 3\n",
+      "duplicate key 'law' (first at line 3, again at line 4)", 4);
+  // In params: the reader's map would keep the last.
+  expect_error(
+      "steps:\n  - posture: [0, 0, 0]\n    law: polar\n    params:\n      k1: 1\n"
+      "      k1: 2\n    duration_s: 3\n",
+      "duplicate key 'k1' (first at line 5, again at line 6)", 6);
+  // At the top.
+  expect_error("steps:\n  - wait: 1\nsteps:\n  - wait: 2\n",
+               "duplicate key 'steps' (first at line 1, again at line 3)", 3);
+  // In flow style too.
+  expect_error("steps:\n  - {wait: 1, wait: 2}\n", "duplicate key 'wait'", 2);
+  // Non-scalar keys are not names.
+  expect_error("steps:\n  - {[a]: 1}\n", "a key must be a plain name", 2);
+}
+
+TEST(TaskFile, HugeDurationsAreRefusedWithTheLine) {
+  expect_error(
+      "steps:\n  - posture: [0, 0, 0]\n    law: polar\n    until: {terminal_bounds: true}\n"
+      "    timeout_s: 1e19\n",
+      "expected at most 86400 s", 5);
+  expect_error("steps:\n  - wait: 1e300\n", "expected at most 86400 s", 2);
+  expect_error("steps:\n  - track: {path: eight}\n    law: dfl\n    duration_s: 90000\n",
+               "duration_s = 90000", 4);
+  EXPECT_NO_THROW((void)parse_task("steps:\n  - wait: 86400\n", "ok.yaml"));
+}
+
 TEST(TaskFile, MissingFileIsAClearError) {
   EXPECT_THROW(load_task_file("/nonexistent/task.yaml"), TaskFileError);
 }

@@ -1,5 +1,6 @@
 #include "wmr/sim/runner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -19,8 +20,16 @@ void require(bool ok, const char* name, double value, const char* rule) {
   }
 }
 
-long periods(double duration_s, double period_s) {
-  return std::lround(duration_s / period_s);
+/// What to reserve for the trace: the planned periods, at most kMaxReservedRows (a longer run
+/// grows the vector as it goes). Safe for any duration, even one validate() would refuse.
+std::size_t reserved_rows(const Plan& plan, double period_s) {
+  constexpr double kMaxReservedRows = 1 << 20;
+  double total = 0.0;
+  for (const auto& s : plan.steps) {
+    const double n = s.end.max_duration_s / period_s;
+    if (std::isfinite(n) && n > 0.0) total += n;
+  }
+  return static_cast<std::size_t>(std::min(total, kMaxReservedRows));
 }
 
 }  // namespace
@@ -35,7 +44,43 @@ void RunConfig::validate() const {
   command_path.validate();
   if (uplink) uplink->validate();
   if (downlink) downlink->validate();
-  require(watchdog_periods >= 1, "watchdog_periods", watchdog_periods, "at least 1 period");
+  require(watchdog_periods >= 1 && watchdog_periods <= 1000, "watchdog_periods", watchdog_periods,
+          "1..1000 periods");
+  check_link_budget(*this);
+}
+
+void check_link_budget(const RunConfig& c) {
+  if (!c.uplink || !c.downlink) return;
+  const auto ms = [](double s) { return control::format_number(s * 1e3) + " ms"; };
+  const auto fit = [&](const link::RadioLinkConfig& l, std::size_t bytes, const char* frame,
+                       const char* direction) {
+    const double t = l.transmission_time_s(bytes);
+    if (t > c.period_s) {
+      throw std::invalid_argument(
+          "run config: period_s = " + control::format_number(c.period_s) + ": the " +
+          std::to_string(bytes) + "-byte " + frame + " frame needs " + ms(t) + " of the " +
+          control::format_number(l.bit_rate_bps) + " bit/s " + direction +
+          ", longer than the period (" + ms(c.period_s) +
+          "): the link cannot carry one a period, and every command would arrive stale. Use "
+          "period_s >= " +
+          control::format_number(t) + " or a faster radio.bit_rate_bps");
+    }
+    return t + l.extra_latency_s;
+  };
+  const double up = fit(*c.uplink, c.encoder_frame_bytes, "report", "uplink");
+  const double down = fit(*c.downlink, c.command_frame_bytes, "command", "downlink");
+  const auto max_age = robot::CommandGuardConfig{}.max_age_periods;
+  const double allowed = static_cast<double>(max_age) * c.period_s;
+  if (up + down > allowed) {
+    throw std::invalid_argument("run config: period_s = " + control::format_number(c.period_s) +
+                                ": a report and its "
+                                "command take " +
+                                ms(up + down) +
+                                " on the radio (frames and latency, both ways), more "
+                                "than the robot's command age limit of " +
+                                std::to_string(max_age) + " periods (" + ms(allowed) +
+                                "): every command would be refused as stale");
+  }
 }
 
 RunConfig make_run_config(std::string_view profile, std::uint64_t seed) {
@@ -91,9 +136,7 @@ RunResult run(const Plan& plan, const RunConfig& config) {
   robot::EncoderSample last = robot.baseline();
   task::StepExecutor executor(config.command_path, ts);
 
-  long total = 0;
-  for (const auto& s : plan.steps) total += periods(s.end.max_duration_s, ts);
-  result.trace.reserve(static_cast<std::size_t>(total));
+  result.trace.reserve(reserved_rows(plan, ts));
 
   for (std::size_t i = 0; i < plan.steps.size(); ++i) {
     const PlanStep& step = plan.steps[i];

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "wmr/util/format.hpp"
+
 namespace wmr::task {
 
 StepExecutor::StepExecutor(const control::CommandPathConfig& path, double period_s)
@@ -17,7 +19,13 @@ void StepExecutor::start(const PlanStep& step, std::uint64_t start_period, const
                          const Twist2& velocity) {
   std::shared_ptr<const trajectory::Trajectory> trajectory;
   if (step.kind == StepKind::kTrack) trajectory = trajectory::make_trajectory(step.trajectory);
-  const long n_max = std::max(1L, std::lround(step.end.max_duration_s / period_s_));
+  // The duration may come off the wire (a task message): bounded before it becomes a count.
+  const double d = step.end.max_duration_s;
+  if (!(std::isfinite(d) && d > 0.0 && d <= kMaxStepDurationS)) {
+    throw std::invalid_argument("step '" + step.label + "': duration " + format_number(d) +
+                                " s: expected (0, " + format_number(kMaxStepDurationS) + "] s");
+  }
+  const long n_max = std::max(1L, std::lround(d / period_s_));
   if (step.kind == StepKind::kWait) {
     controller_.stop();
   } else {

@@ -25,6 +25,11 @@ void validate(const Plan& plan) {
         throw std::invalid_argument("duration " + format_number(s.end.max_duration_s) +
                                     " s: expected > 0 s");
       }
+      if (s.end.max_duration_s > kMaxStepDurationS) {
+        throw std::invalid_argument("duration " + format_number(s.end.max_duration_s) +
+                                    " s: expected at most " + format_number(kMaxStepDurationS) +
+                                    " s (one day)");
+      }
       if (s.kind == StepKind::kWait) continue;
       const auto& law = control::find_law(s.task.law);
       const auto want =

@@ -102,6 +102,62 @@ TEST(Runner, WithoutCommandsTheRobotStaysAndTheWatchdogHolds) {
   EXPECT_GT(r.metrics.frames_lost, 1000u);
 }
 
+TEST(Runner, AHugeStepDurationIsRefusedNotOverflowed) {
+  // 1e19 s / 50 ms overflows a long: lround's result is unspecified (the step ended after one
+  // period) and the trace reserve asked for a negative count. Now: a clear error, no throw.
+  for (const double huge : {1e19, 1e300, task::kMaxStepDurationS * 1.01}) {
+    Plan plan = make_plan("forward_parking", "polar");
+    plan.steps.front().end.max_duration_s = huge;
+    EXPECT_THROW(task::validate(plan), std::invalid_argument) << huge;
+    RunResult r;
+    ASSERT_NO_THROW(r = run(plan, make_run_config("ideal"))) << huge;
+    EXPECT_FALSE(r.ok) << huge;
+    ASSERT_EQ(r.steps.size(), 1u);
+    EXPECT_NE(r.steps[0].ended_by.find("expected (0, 86400] s"), std::string::npos)
+        << r.steps[0].ended_by;
+    EXPECT_TRUE(r.trace.empty());
+  }
+}
+
+TEST(Runner, APeriodTheRadioCannotCarryIsRefusedNamingBothNumbers) {
+  // 10 ms: the 10-byte report needs 20.8 ms of the 4800 bit/s uplink; every command would
+  // arrive stale and the robot would never move while the run reported ok.
+  RunConfig c = make_run_config("supermario");
+  c.period_s = 0.01;
+  try {
+    c.validate();
+    FAIL() << "accepted a 10 ms period on the 4800 bit/s radio";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("period_s = 0.01"), std::string::npos) << m;
+    EXPECT_NE(m.find("20.8333 ms"), std::string::npos) << m;
+    EXPECT_NE(m.find("4800 bit/s uplink"), std::string::npos) << m;
+  }
+  // 50 ms with 35 ms of modem latency each way: each frame fits, but a report and its command
+  // take 107.5 ms, more than the 2 periods a command may be old.
+  c.period_s = 0.05;
+  c.uplink->extra_latency_s = c.downlink->extra_latency_s = 0.035;
+  try {
+    c.validate();
+    FAIL() << "accepted a period whose round trip exceeds the command age limit";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("107.5 ms"), std::string::npos) << m;
+    EXPECT_NE(m.find("2 periods (100 ms)"), std::string::npos) << m;
+  }
+  c.uplink->extra_latency_s = c.downlink->extra_latency_s = 0.005;
+  // The paper's 50 ms, a faster radio, or no radio: fine.
+  c.period_s = 0.05;
+  EXPECT_NO_THROW(c.validate());
+  c.period_s = 0.01;
+  c.uplink->bit_rate_bps = c.downlink->bit_rate_bps = 115200;
+  c.uplink->extra_latency_s = c.downlink->extra_latency_s = 0.001;
+  EXPECT_NO_THROW(c.validate());
+  RunConfig ideal = make_run_config("ideal");
+  ideal.period_s = 0.01;
+  EXPECT_NO_THROW(ideal.validate());
+}
+
 TEST(Runner, InvalidConfigNamesTheValue) {
   RunConfig c = make_run_config("ideal");
   c.period_s = 0.0123;

@@ -36,6 +36,14 @@ struct RunConfig {
   void validate() const;
 };
 
+/// The radio can carry the period: each direction's frame fits in one period (report uplink,
+/// command downlink: at 4800 bit/s 8N1 the 10-byte report needs 20.8 ms, the 8-byte command
+/// 16.7 ms), and a report plus its command (frames and extra latency) arrive within the robot's
+/// command age limit (CommandGuardConfig::max_age_periods): otherwise every command would be
+/// refused as stale and the robot would never move. No radio: nothing to check.
+/// @throws std::invalid_argument naming the period, the frame, its time and the bit rate.
+void check_link_budget(const RunConfig& config);
+
 /// The robot side of `config`, as the robot process builds it.
 robot::RobotCoreConfig robot_config(const RunConfig& config);
 

@@ -16,9 +16,13 @@ namespace wmr::task {
 
 enum class StepKind { kTrack, kPosture, kWait };
 
+/// The longest a step may last: one day (the paper's longest experiment is 125 s). A longer one
+/// is a typo (`timeout_s: 1e19`) and would overflow the period count; validate() refuses it.
+inline constexpr double kMaxStepDurationS = 86400.0;
+
 /// When a step ends, whichever comes first.
 struct StepEnd {
-  double max_duration_s = 60.0;             ///< always bounded
+  double max_duration_s = 60.0;             ///< always bounded: (0, kMaxStepDurationS]
   std::optional<double> within_distance_m;  ///< posture: position this close to the goal
   bool terminal_bounds = false;             ///< posture: the terminal bounds of Sec. 6.1 hold
   /// Reaching max_duration_s is a failure (a task file's `timeout_s`), not the planned end
@@ -50,7 +54,7 @@ struct Plan {
 bool within_terminal_bounds(const Pose2& error);
 
 /// Checks what can be checked without running: every step's law exists, is of the step's kind and
-/// accepts its parameters; every trajectory builds; durations are positive.
+/// accepts its parameters; every trajectory builds; durations are in (0, kMaxStepDurationS].
 /// @throws std::invalid_argument naming the step (1-based) and the problem.
 void validate(const Plan& plan);
 

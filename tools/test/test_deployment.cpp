@@ -1,0 +1,73 @@
+// Deployment files (tools/launch/deployment.cpp): every shipped file loads, and hostile or
+// ambiguous ones are refused with file:line and the reason.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "launch/deployment.hpp"
+
+namespace wmr::launch {
+namespace {
+
+std::string error_of(const std::string& yaml) {
+  try {
+    (void)parse_deployment(yaml, "d.yaml");
+  } catch (const DeploymentError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+constexpr const char* kOne = "components:\n  - {name: a, executable: /bin/true}\n";
+
+TEST(Deployment, EveryShippedFileLoads) {
+  int n = 0;
+  for (const auto& f : std::filesystem::directory_iterator(std::filesystem::path(WMR_SOURCE_DIR) /
+                                                           "deploy" / "deployments")) {
+    if (f.path().extension() != ".yaml") continue;
+    EXPECT_NO_THROW((void)load_deployment(f.path())) << f.path();
+    ++n;
+  }
+  EXPECT_GE(n, 3);
+}
+
+TEST(Deployment, DuplicateKeysAreRefusedWithBothLines) {
+  EXPECT_EQ(error_of(std::string("domain: 5\ndomain: 6\n") + kOne),
+            "d.yaml:2: duplicate key 'domain' (first at line 1, again at line 2)");
+  EXPECT_EQ(error_of("env:\n  A: x\n  A: y\ncomponents:\n  - {name: a, executable: /bin/true}\n"),
+            "d.yaml:3: duplicate key 'A' (first at line 2, again at line 3)");
+  EXPECT_EQ(
+      error_of("components:\n  - name: a\n    executable: /bin/true\n    env: {B: 1, B: 2}\n"),
+      "d.yaml:4: duplicate key 'B' (first at line 4, again at line 4)");
+}
+
+TEST(Deployment, DomainIsDecimalOrRefused) {
+  EXPECT_EQ(parse_deployment(std::string("domain: 10\n") + kOne, "d.yaml").domain, 10u);
+  const auto octal = error_of(std::string("domain: 010\n") + kOne);
+  EXPECT_NE(octal.find("d.yaml:1: domain (a DDS domain id) = '010': a leading zero is refused"),
+            std::string::npos)
+      << octal;
+  EXPECT_NE(octal.find("octal"), std::string::npos) << octal;
+  for (const char* bad : {"0x10", "1e1", "10.0", "233", "-1", "4294967301", "ten", "[1]"}) {
+    const auto e = error_of(std::string("domain: ") + bad + "\n" + kOne);
+    EXPECT_NE(e.find("d.yaml:1: domain"), std::string::npos) << bad << ": " << e;
+    EXPECT_NE(e.find("0..232"), std::string::npos) << bad << ": " << e;
+  }
+  EXPECT_NE(
+      error_of("components:\n  - {name: a, executable: x, ok_exit: [01]}\n").find("leading zero"),
+      std::string::npos);
+}
+
+TEST(Deployment, StructuredKeysAndAliasBombsAreRefused) {
+  EXPECT_NE(error_of("{[a]: 1}\n").find("a key must be a plain name"), std::string::npos);
+  // Each level doubles the aliased nodes: 2^30 nodes if walked naively.
+  std::string bomb = "a0: &a0 [x, x]\n";
+  for (int i = 1; i < 30; ++i) {
+    bomb += "a" + std::to_string(i) + ": &a" + std::to_string(i) + " [*a" + std::to_string(i - 1) +
+            ", *a" + std::to_string(i - 1) + "]\n";
+  }
+  EXPECT_NE(error_of(bomb).find("more than 100000 nodes"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace wmr::launch

@@ -8,10 +8,12 @@
 # /dev/shm files its processes would leave (failing if there were any).
 set(WMR_SYSTEM_TARGETS wmr-sim wmr-run wmr-launch wmr-robot wmr-odometry wmr-planner wmr-controller
                        wmr-supervisor wmr-recorder wmr-recording wmr-replay wmr-board)
+# A missing target is an error, not a quiet "no system tests": otherwise every system test could
+# vanish while the suite stays green.
 foreach(t IN LISTS WMR_SYSTEM_TARGETS)
   if(NOT TARGET ${t})
-    message(STATUS "tests/: ${t} is not built here; no system tests")
-    return()
+    message(FATAL_ERROR "tests/: ${t} is not a target of this build; the system tests need it "
+                        "(configure with WMR_BUILD_TESTS=OFF to build without tests)")
   endif()
 endforeach()
 
@@ -131,6 +133,12 @@ add_test(NAME system.exit_codes.malformed_task
          COMMAND ${WMR_SYS}/exit_codes.sh ${WMR_BIN} ${WMR_SYSTEM_DOMAIN} ${WMR_SYS}/tasks
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(system.exit_codes.malformed_task PROPERTIES LABELS "system" TIMEOUT 30)
+
+# Numbers on command lines and in WMR_DOMAIN: refused with option, value and range (no DDS).
+add_test(NAME system.cli_values
+         COMMAND ${WMR_SYS}/cli_values.sh ${WMR_BIN} ${WMR_TASKS} ${PROJECT_SOURCE_DIR}/deploy/deployments
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(system.cli_values PROPERTIES LABELS "system" TIMEOUT 120)
 
 # The launcher itself (no DDS).
 add_test(NAME system.launch COMMAND ${WMR_SYS}/launch.sh ${WMR_BIN})

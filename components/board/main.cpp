@@ -17,6 +17,7 @@
 #include <system_error>
 
 #include "board_app.hpp"
+#include "wmr/config/cli_checks.hpp"
 #include "wmr/config/pose_text.hpp"
 #include "wmr/config/task_file.hpp"
 
@@ -32,11 +33,14 @@ int main(int argc, char** argv) {
   app.add_option("--link", o.link,
                  "keep a symlink PATH -> the pty's slave (updated, removed at exit)");
   app.add_option("--device", o.device, "open this existing tty instead of making a pty");
-  app.add_option("--baud", o.baud, "bit rate of the line")->capture_default_str();
+  app.add_option("--baud", o.baud, "bit rate of the line")
+      ->capture_default_str()
+      ->transform(wmr::config::cli::integer(1, 4000000));
   app.add_option("--profile", o.profile, "robot profile: supermario | ideal")
       ->capture_default_str();
   app.add_option("--seed", o.seed, "seed of the emulator (and of the lockstep radio model)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->transform(wmr::config::cli::integer(0, UINT64_MAX));
   auto* pose_opt = app.add_option("--initial-pose", pose, "initial posture x,y,theta (m, m, rad)")
                        ->capture_default_str();
   std::string pose_from;
@@ -48,29 +52,41 @@ int main(int argc, char** argv) {
                  "repeatable)");
   app.add_option("--watchdog-s", o.watchdog_s,
                  "the board stops its wheels when no valid command came for this long (0: off)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(wmr::config::cli::seconds());
   app.add_option("--period-s", o.period_s,
                  "control period: one report each, a multiple of T_c (default: the run "
-                 "configuration's, 0.05 s)");
+                 "configuration's, 0.05 s)")
+      ->check(wmr::config::cli::number(0, 1, "s"));
   app.add_option("--trace", o.trace, "write one JSON object per period to FILE (JSON Lines)");
   app.add_option("--exit-after", o.exit_after_s, "exit after S seconds (0: run until a signal)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(wmr::config::cli::seconds());
   app.add_flag("--lockstep", o.lockstep,
                "clocked by frames: one report, then wait for one command frame, per period");
-  app.add_option("--fault-seed", f.seed, "seed of the faults")->capture_default_str();
+  app.add_option("--fault-seed", f.seed, "seed of the faults")
+      ->capture_default_str()
+      ->transform(wmr::config::cli::integer(0, UINT64_MAX));
   app.add_option("--drop-bytes", f.drop_bytes, "probability that a byte sent or received is lost")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(wmr::config::cli::number(0, 1));
   app.add_option("--flip-bits", f.flip_bits, "probability that a byte sent gets a bit flipped")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(wmr::config::cli::number(0, 1));
   app.add_option("--noise-bursts", f.noise_bursts,
                  "bursts a second of 3-12 random bytes in the outgoing stream")
-      ->capture_default_str();
-  auto* dead = app.add_option("--dead-at", dead_at, "the radio is dead from T s after the start");
-  app.add_option("--dead-for", f.dead_for_s,
-                 "... for D s (nothing sent, everything received lost)");
-  auto* reboot = app.add_option("--reboot-at", reboot_at, "the board reboots at T s");
-  auto* unplug = app.add_option("--unplug-at", unplug_at, "pty: close the master at T s ...");
-  app.add_option("--unplug-for", f.unplug_for_s, "... and make a new pty D s later");
+      ->capture_default_str()
+      ->check(wmr::config::cli::number(0, 1000, "bursts/s"));
+  auto* dead = app.add_option("--dead-at", dead_at, "the radio is dead from T s after the start")
+                   ->check(wmr::config::cli::seconds());
+  app.add_option("--dead-for", f.dead_for_s, "... for D s (nothing sent, everything received lost)")
+      ->check(wmr::config::cli::seconds());
+  auto* reboot = app.add_option("--reboot-at", reboot_at, "the board reboots at T s")
+                     ->check(wmr::config::cli::seconds());
+  auto* unplug = app.add_option("--unplug-at", unplug_at, "pty: close the master at T s ...")
+                     ->check(wmr::config::cli::seconds());
+  app.add_option("--unplug-for", f.unplug_for_s, "... and make a new pty D s later")
+      ->check(wmr::config::cli::seconds());
 
   try {
     app.parse(argc, argv);

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 
 #include "controller_app.hpp"
+#include "wmr/config/cli_checks.hpp"
 
 int main(int argc, char** argv) {
   wmr::controller_app::ControllerOptions o;
@@ -11,7 +12,8 @@ int main(int argc, char** argv) {
         wmr::component::add_initial_pose_option(app, o.initial_pose);
         app.add_option("--input-timeout", o.input_timeout_s,
                        "lockstep: s to wait for a task, pose or reference (0: forever)")
-            ->capture_default_str();
+            ->capture_default_str()
+            ->check(wmr::config::cli::seconds());
       },
       [&](wmr::component::Context& ctx) { return wmr::controller_app::run(ctx, o); },
       /*multi_robot=*/true);

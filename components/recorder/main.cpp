@@ -45,6 +45,7 @@
 
 #include "wmr/bus/bus.hpp"
 #include "wmr/component/component.hpp"
+#include "wmr/config/cli_checks.hpp"
 #include "wmr/config/task_file.hpp"
 #include "wmr/telemetry/writer.hpp"
 
@@ -362,18 +363,22 @@ int main(int argc, char** argv) {
                        "topics to record: suffix, robot/suffix or glob pattern (default: all)")
             ->delimiter(',');
         app.add_option("--split-mb", o.split_mb, "start a new part past this size (0: never)")
-            ->capture_default_str();
+            ->capture_default_str()
+            ->check(wmr::config::cli::number(0, 1e6, "MiB"));
         app.add_option("--split-s", o.split_s, "start a new part after this long (0: never)")
-            ->capture_default_str();
+            ->capture_default_str()
+            ->check(wmr::config::cli::seconds());
         app.add_option("--task-file", o.task_file,
                        "the task file of the run (its text and laws go into the metadata)");
         app.add_option("--deployment", o.deployment, "the deployment file (for the metadata)");
         app.add_option("--settle-s", o.settle_s,
                        "lockstep: then wait this long before the clock reader (discovery)")
-            ->capture_default_str();
+            ->capture_default_str()
+            ->check(wmr::config::cli::seconds());
         app.add_option("--match-timeout-s", o.match_timeout_s,
                        "lockstep: wait this long for every topic's writer before the clock")
-            ->capture_default_str();
+            ->capture_default_str()
+            ->check(wmr::config::cli::seconds());
       },
       [&](wmr::component::Context& ctx) { return record(ctx, o); }, /*multi_robot=*/true);
 }

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 
 #include "robot_app.hpp"
+#include "wmr/config/cli_checks.hpp"
 
 int main(int argc, char** argv) {
   wmr::robot_app::RobotOptions o;
@@ -19,32 +20,40 @@ int main(int argc, char** argv) {
             "serial: the tty of the boards' radio modem (/dev/ttyUSB0, a wmr-board pty)");
         app.add_option("--baud", o.baud, "serial: bit/s, a standard rate")
             ->capture_default_str()
-            ->check(CLI::PositiveNumber);
+            ->check(CLI::PositiveNumber)
+            ->transform(wmr::config::cli::integer(1, 4000000));
         app.add_flag("--reconnect", o.reconnect,
                      "serial: reopen a lost device with backoff and resume when the boards answer");
         app.add_option("--silence-timeout", o.silence_timeout_s,
                        "serial: s without a valid frame before the link is down")
             ->capture_default_str()
-            ->check(CLI::PositiveNumber);
+            ->check(CLI::PositiveNumber)
+            ->check(wmr::config::cli::number(0.001, 3600, "s"));
         wmr::component::add_initial_pose_option(app, o.initial_pose);
         app.add_option("--wait-for", o.wait_clock_readers,
                        "lockstep: clock readers to match before period 0 (controller, planner, "
                        "recorder, ...)")
-            ->capture_default_str();
+            ->capture_default_str()
+            ->transform(wmr::config::cli::integer(0, 64));
         app.add_option("--wait-for-encoders", o.wait_encoder_readers,
                        "lockstep: encoder readers to match before period 0")
-            ->capture_default_str();
+            ->capture_default_str()
+            ->transform(wmr::config::cli::integer(0, 64));
         app.add_option("--match-timeout", o.match_timeout_s, "s to wait for the readers")
-            ->capture_default_str();
+            ->capture_default_str()
+            ->check(wmr::config::cli::seconds());
         app.add_option("--command-timeout", o.command_timeout_s,
                        "lockstep: s to wait for a wheel command before giving up (0: forever)")
-            ->capture_default_str();
+            ->capture_default_str()
+            ->check(wmr::config::cli::seconds());
         app.add_option("--max-periods", o.max_periods, "stop after this many periods (0: none)")
-            ->capture_default_str();
+            ->capture_default_str()
+            ->transform(wmr::config::cli::integer(0, 4294967295u));
         app.add_option("--max-served-periods", o.max_served_periods,
                        "realtime: stop this many periods after the first accepted command (0: "
                        "none)")
-            ->capture_default_str();
+            ->capture_default_str()
+            ->transform(wmr::config::cli::integer(0, 4294967295u));
         app.add_flag("--resume", o.resume,
                      "realtime: replace a robot process mid-deployment: continue the period "
                      "numbering after the odometry's last pose (waits --match-timeout for it)");

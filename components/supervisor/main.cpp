@@ -24,6 +24,7 @@
 #include "wmr/bus/bus.hpp"
 #include "wmr/component/component.hpp"
 #include "wmr/component/convert.hpp"
+#include "wmr/config/cli_checks.hpp"
 #include "wmr/config/task_file.hpp"
 #include "wmr/util/format.hpp"
 
@@ -187,17 +188,21 @@ int main(int argc, char** argv) {
                },
                "task file (deploy/tasks/*.yaml)")
             ->required();
-        app.add_option("--task-id", o.task_id, "task id of the messages (default: from the clock)");
+        app.add_option("--task-id", o.task_id, "task id of the messages (default: from the clock)")
+            ->transform(wmr::config::cli::integer(0, 4294967295u));
         app.add_option("--linger-s", o.linger_s,
                        "after the last task, wait at most this long for every reader to "
                        "acknowledge it")
-            ->capture_default_str();
+            ->capture_default_str()
+            ->check(wmr::config::cli::seconds());
         app.add_option("--end-delay-s", o.end_delay_s,
                        "wait this long after the last step's end before the idle task")
-            ->capture_default_str();
+            ->capture_default_str()
+            ->check(wmr::config::cli::seconds());
         app.add_option("--wall-timeout-s", o.wall_timeout_s,
                        "give up after this long (wall clock; 0: never)")
-            ->capture_default_str();
+            ->capture_default_str()
+            ->check(wmr::config::cli::seconds());
       },
       [&](wmr::component::Context& ctx) { return supervise(ctx, o); });
 }

@@ -5,6 +5,7 @@
 #    gaps are exactly the radio's lost reports), and self-describing metadata;
 # 2. wmr-recording info and export --csv (row counts = samples);
 # 3. wmr-replay on another domain, recorded again by wmr-recorder: the same rows;
+# 3b. wmr-replay stops at SIGINT during a long gap between samples;
 # 4. bad input: not a recording, unknown topic, an existing --record file, a bad --rate.
 #   recording.sh BIN_DIR DOMAIN TASK_FILE
 set -uo pipefail
@@ -24,46 +25,50 @@ PY=/usr/bin/python3
   > "$WORK/run.txt" \
   2> "$WORK/run.err" || { cat "$WORK/run.err" >&2; fail "wmr-run failed"; }
 "$PY" - "$WORK/a.db" "$TASK" <<'PY' || fail "the lockstep recording is not complete"
+import sys as _sys
+def check(ok, *why):  # an explicit verdict: assert is a no-op under PYTHONOPTIMIZE
+    if not ok:
+        _sys.exit("FAIL: " + " ".join(str(w) for w in why))
 import json, sqlite3, sys
 db = sqlite3.connect(sys.argv[1])
 meta = dict(db.execute("select key, value from metadata"))
-assert meta["format"] == "wmr-recording/1", meta["format"]
-assert meta["mode"] == "lockstep" and meta["profile"] == "supermario", meta
-assert meta["end_time"] and meta["start_time"], meta
-assert meta["task_file"].endswith(sys.argv[2].split("/")[-1]), meta["task_file"]
-assert "steps:" in meta["task_yaml"]
+check(meta["format"] == "wmr-recording/1", meta["format"])
+check(meta["mode"] == "lockstep" and meta["profile"] == "supermario", meta)
+check(meta["end_time"] and meta["start_time"], meta)
+check(meta["task_file"].endswith(sys.argv[2].split("/")[-1]), meta["task_file"])
+check("steps:" in meta["task_yaml"])
 laws = json.loads(meta["laws"])
-assert laws and all(l["law"] for l in laws if l["kind"] != "wait"), laws
-assert float(meta["v_max"]) > 0 and float(meta["omega_max"]) > 0
+check(laws and all(l["law"] for l in laws if l["kind"] != "wait"), laws)
+check(float(meta["v_max"]) > 0 and float(meta["omega_max"]) > 0)
 topics = {r[0]: r[1:] for r in db.execute("select table_name, samples, seq_gaps, out_of_order from topics")}
 seqs = lambda t: [r[0] for r in db.execute(f'select seq from "mario/{t}" order by rowid')]
 unmeasured = {r[0] for r in db.execute('select seq from "mario/clock" where measured = 0')}
 recorded_gaps = 0
 for t, (n, gaps, ooo) in topics.items():
-    assert db.execute(f'select count(*) from "{t}"').fetchone()[0] == n, t
-    assert ooo == 0, (t, ooo)
+    check(db.execute(f'select count(*) from "{t}"').fetchone()[0] == n, t)
+    check(ooo == 0, (t, ooo))
     # The only seq gaps are the periods whose encoder report the radio lost: nothing is measured,
     # so nothing is estimated or commanded for them. The recorder lost nothing.
     s = seqs(t.split("/")[1]) if t.split("/")[1] not in ("task", "task_status") else []
     lost_on_radio = len([k for k in unmeasured if s and s[0] < k < s[-1]])
     if t.split("/")[1] in ("encoders", "pose", "wheel_cmd"):
-        assert gaps == lost_on_radio, (t, gaps, lost_on_radio)
+        check(gaps == lost_on_radio, (t, gaps, lost_on_radio))
     else:
-        assert gaps == 0, (t, gaps)
+        check(gaps == 0, (t, gaps))
     recorded_gaps += gaps
-assert db.execute("select sum(missing) from gaps").fetchone()[0] == recorded_gaps
+check(db.execute("select sum(missing) from gaps").fetchone()[0] == recorded_gaps)
 clock = seqs("clock")
-assert clock == list(range(len(clock))), "clock seq not 0..N"
-assert seqs("ground_truth") == clock, "one ground truth per period"
+check(clock == list(range(len(clock))), "clock seq not 0..N")
+check(seqs("ground_truth") == clock, "one ground truth per period")
 measured = [r[0] for r in db.execute('select seq from "mario/clock" where measured = 1 order by rowid')]
-assert 0 < len(measured) < len(clock), (len(measured), len(clock))  # the radio lost some
+check(0 < len(measured) < len(clock), (len(measured), len(clock)))  # the radio lost some
 for t in ("encoders", "pose"):
-    assert seqs(t) == measured, t
+    check(seqs(t) == measured, t)
 # the controller steps every period until the run's end (the robot may begin one more) and
 # commands the measured ones
 cs = seqs("control_state")
-assert cs == clock[:len(cs)] and len(cs) >= len(clock) - 1, (len(cs), len(clock))
-assert seqs("wheel_cmd") == [k for k in cs if k not in unmeasured], "a command per measured period"
+check(cs == clock[:len(cs)] and len(cs) >= len(clock) - 1, (len(cs), len(clock)))
+check(seqs("wheel_cmd") == [k for k in cs if k not in unmeasured], "a command per measured period")
 print(f"complete: {len(clock)} periods, {len(measured)} measured, "
       + ", ".join(f"{t}={v[0]}" for t, v in sorted(topics.items())))
 PY
@@ -90,6 +95,10 @@ kill -INT "$REC_PID"
 wait "$REC_PID" || { cat "$WORK/rec_b.log" >&2; fail "the second recorder failed"; }
 REC_PID=""
 "$PY" - "$WORK/a.db" "$WORK/b.db" <<'PY' || { cat "$WORK/replay.log" "$WORK/rec_b.log" >&2; fail "the replayed stream differs from the recording"; }
+import sys as _sys
+def check(ok, *why):  # an explicit verdict: assert is a no-op under PYTHONOPTIMIZE
+    if not ok:
+        _sys.exit("FAIL: " + " ".join(str(w) for w in why))
 import sqlite3, sys
 a, b = (sqlite3.connect(f) for f in sys.argv[1:3])
 tables = [r[0] for r in a.execute("select table_name from topics")]
@@ -97,10 +106,36 @@ for t in tables:
     cols = [r[1] for r in a.execute(f'pragma table_info("{t}")')][1:]  # without recv_ns
     q = f'select {", ".join(chr(34) + c + chr(34) for c in cols)} from "{t}" order by rowid'
     ra, rb = a.execute(q).fetchall(), b.execute(q).fetchall()
-    assert ra == rb, f"{t}: {len(ra)} rows recorded, {len(rb)} replayed" + (
-        "" if len(ra) != len(rb) else f"; first difference {next(x for x in zip(ra, rb) if x[0] != x[1])}")
+    if ra != rb:
+        check(False, f"{t}: {len(ra)} rows recorded, {len(rb)} replayed" + (
+            "" if len(ra) != len(rb) else f"; first difference {next(x for x in zip(ra, rb) if x[0] != x[1])}"))
 print("replay: every row of", len(tables), "topics equal")
 PY
+
+# 3b. a long gap between two samples (an hour) does not make wmr-replay deaf to SIGINT: it stops
+#     within a second, during the gap.
+cp "$WORK/a.db" "$WORK/gap.db"
+"$PY" - "$WORK/gap.db" <<'PY' || fail "could not make the recording with a gap"
+import sqlite3, sys
+db = sqlite3.connect(sys.argv[1])
+first = db.execute('select min(rowid) from "mario/pose"').fetchone()[0]
+db.execute('update "mario/pose" set recv_ns = recv_ns + 3600000000000 where rowid > ?', (first,))
+db.commit()
+PY
+"$BIN/wmr-replay" "$WORK/gap.db" --domain "$DOMAIN" --topics pose > "$WORK/gap.log" 2>&1 &
+GAP_PID=$!
+for _ in $(seq 200); do grep -q "replaying" "$WORK/gap.log" && break; sleep 0.05; done
+grep -q "replaying" "$WORK/gap.log" || { kill -9 "$GAP_PID"; cat "$WORK/gap.log" >&2; fail "replay did not start"; }
+kill -INT "$GAP_PID"
+stopped=""
+for _ in $(seq 40); do kill -0 "$GAP_PID" 2>/dev/null || { stopped=1; break; }; sleep 0.05; done
+if [[ -z "$stopped" ]]; then
+  kill -9 "$GAP_PID"; wait "$GAP_PID" 2>/dev/null
+  fail "wmr-replay ignored SIGINT for 2 s in a long gap between samples"
+fi
+wait "$GAP_PID"
+grep -q "interrupted" "$WORK/gap.log" || { cat "$WORK/gap.log" >&2; fail "replay: no 'interrupted'"; }
+echo "replay: interrupted during an hour-long gap"
 
 # 4. bad input
 out=$("$BIN/wmr-recording" info /etc/hostname 2>&1); rc=$?
@@ -110,6 +145,6 @@ out=$("$BIN/wmr-recording" export "$WORK/a.db" --csv "$WORK/x" --topics mario/od
 out=$("$BIN/wmr-run" "$TASK" --record "$WORK/a.db" 2>&1); rc=$?
 [[ $rc -eq 2 && "$out" == *"never overwritten"* ]] || fail "--record on an existing file: $rc $out"
 out=$("$BIN/wmr-replay" "$WORK/a.db" --domain "$DOMAIN" --rate 0 2>&1); rc=$?
-[[ $rc -ne 0 && "$out" == *"--rate 0"* ]] || fail "replay --rate 0: $rc $out"
+[[ $rc -ne 0 && "$out" == *"--rate"*"'0'"* ]] || fail "replay --rate 0: $rc $out"
 shm_check || fail "processes left /dev/shm files"
 echo "PASS"

@@ -32,6 +32,7 @@
 
 #include "launch/deployment.hpp"
 #include "launch/launcher.hpp"
+#include "wmr/config/cli_checks.hpp"
 #include "wmr/config/run_settings.hpp"
 #include "wmr/config/task_file.hpp"
 
@@ -116,7 +117,12 @@ int run(const Options& o) {
   lo.domain = o.domain;
   if (!lo.domain) {
     if (const char* env = std::getenv("WMR_DOMAIN"); env != nullptr && *env != '\0') {
-      lo.domain = static_cast<unsigned>(std::stoul(env));
+      try {
+        lo.domain = static_cast<unsigned>(wmr::config::parse_decimal(env, "WMR_DOMAIN", 0, 232));
+      } catch (const std::invalid_argument& e) {
+        std::cerr << "wmr bench realtime: " << e.what() << "\n";
+        return 2;
+      }
     } else {
       lo.domain = wmr::launch::pick_free_domain(140, 149);
     }
@@ -260,7 +266,8 @@ int main(int argc, char** argv) {
   o.task_file = (root / "deploy/tasks/eight_matched.yaml").string();
   app.add_option("--task", o.task_file, "task file the supervisor runs")->capture_default_str();
   app.add_option("--cycles", o.cycles, "control cycles (robot periods) to run")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->transform(wmr::config::cli::integer(10, 10000000));
   app.add_option("--profile", o.profile, "robot profile: ideal | supermario")
       ->check(CLI::IsMember({"ideal", "supermario"}))
       ->capture_default_str();
@@ -268,7 +275,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"fastdds", "cyclonedds"}));
   app.add_option("--set", o.sets, "run setting key=value (e.g. period_s=0.01), repeatable");
   app.add_option("--domain", o.domain, "DDS domain id (default $WMR_DOMAIN, else a free one)")
-      ->check(CLI::Range(0, 232));
+      ->transform(wmr::config::cli::integer(0, 232));
   app.add_flag("--json", o.json, "print the results as JSON");
   app.add_flag("--no-recorder", o.no_recorder, "leave the recorder out of the deployment");
   app.add_option("--log", o.log_file, "keep the components' log lines in FILE");

@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "launch/launcher.hpp"
+#include "wmr/config/cli_checks.hpp"
 #include "wmr/link/radio_link.hpp"
 #include "wmr/serial/serial_driver.hpp"
 #include "wmr/serial/tty.hpp"
@@ -300,11 +301,15 @@ int main(int argc, char** argv) {
   Options o;
   app.add_option("--periods", o.periods, "periods to measure")
       ->capture_default_str()
-      ->check(CLI::Range(10, 1000000));
-  app.add_option("--baud", o.baud, "bit/s of the line")->capture_default_str();
+      ->check(CLI::Range(10, 1000000))
+      ->transform(wmr::config::cli::integer(1, 10000000));
+  app.add_option("--baud", o.baud, "bit/s of the line")
+      ->capture_default_str()
+      ->transform(wmr::config::cli::integer(1, 4000000));
   app.add_option("--period-s", o.period_s, "control period, s")
       ->capture_default_str()
-      ->check(CLI::Range(0.005, 1.0));
+      ->check(CLI::Range(0.005, 1.0))
+      ->check(wmr::config::cli::number(0.005, 1, "s"));
   app.add_flag("--json", o.json, "print JSON");
   CLI11_PARSE(app, argc, argv);
   try {

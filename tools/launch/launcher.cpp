@@ -23,6 +23,8 @@
 #include <thread>
 #include <vector>
 
+#include "launch/domain_lock.hpp"
+
 extern char** environ;  // NOLINT: POSIX
 
 namespace wmr::launch {
@@ -47,18 +49,11 @@ bool udp_port_free(int port) {
 
 unsigned pick_free_domain(unsigned first, unsigned last) {
   for (unsigned d = first; d <= last; ++d) {
-    const std::string lock = "/tmp/wmr-run-domain-" + std::to_string(d) + ".lock";
-    const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-    if (fd < 0) continue;
-    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
-      ::close(fd);
-      continue;
-    }
+    if (!try_lock_domain(d)) continue;  // domain_lock.hpp: private, held until exit
     const int base = 7400 + 250 * static_cast<int>(d);
     bool free = true;
     for (int off : {0, 1, 10, 11, 12, 13}) free = free && udp_port_free(base + off);
-    if (free) return d;  // fd stays open: the lock is held until exit
-    ::close(fd);
+    if (free) return d;
   }
   throw std::runtime_error("no free DDS domain in " + std::to_string(first) + ".." +
                            std::to_string(last) + "; give --domain N");

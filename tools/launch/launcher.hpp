@@ -48,8 +48,9 @@ struct LaunchOptions {
 };
 
 /// A DDS domain in [first, last] whose first participant ports (7400 + 250·d + 0, 1, 10..13) are
-/// unused, held by a lock file /tmp/wmr-run-domain-<d>.lock for the rest of this process (so that
-/// concurrent runs never share one). @throws std::runtime_error naming the range when none is free.
+/// unused, held by a lock file (domain_lock.hpp: private to the user, removed at exit) for the rest
+/// of this process (so that concurrent runs never share one). @throws std::runtime_error naming the
+/// range when none is free.
 unsigned pick_free_domain(unsigned first, unsigned last);
 
 /// `v` in the shortest form that reads back to the same double (for command-line arguments).

@@ -13,6 +13,7 @@
 
 #include "launch/deployment.hpp"
 #include "launch/launcher.hpp"
+#include "wmr/config/cli_checks.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"wmr-launch: start, watch and stop the components of a deployment"};
@@ -23,7 +24,7 @@ int main(int argc, char** argv) {
   bool check = false;
   app.add_option("deployment", file, "deployment file (deploy/deployments/*.yaml)")->required();
   app.add_option("--domain", domain, "DDS domain id of every component (WMR_DOMAIN)")
-      ->check(CLI::Range(0, 232));
+      ->transform(wmr::config::cli::integer(0, 232));
   app.add_option("--backend", backend, "backend of every component (WMR_BACKEND)")
       ->check(CLI::IsMember({"fastdds", "cyclonedds"}));
   app.add_option("--backend-of", backend_of, "NAME=BACKEND: one component's backend (repeatable)");

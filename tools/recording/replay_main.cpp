@@ -21,6 +21,7 @@
 
 #include "wmr/bus/bus.hpp"
 #include "wmr/component/component.hpp"
+#include "wmr/config/cli_checks.hpp"
 #include "wmr/telemetry/reader.hpp"
 
 namespace {
@@ -135,20 +136,33 @@ int replay(wmr::component::Context& ctx, const Options& o) {
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
-    std::this_thread::sleep_for(std::chrono::duration<double>(o.settle_s));
+    if (!wmr::component::sleep_until_or_stop(SteadyClock::now() +
+                                             std::chrono::duration_cast<SteadyClock::duration>(
+                                                 std::chrono::duration<double>(o.settle_s)))) {
+      return 1;
+    }
   }
   ctx.log->info("replaying {} samples of {} topics from {} at rate {}", events.size(),
                 tracks.size(), o.file, o.rate);
   const auto t0 = SteadyClock::now();
   std::uint64_t failed = 0;
   for (const auto& e : events) {
-    if (wmr::component::stop_requested()) break;
-    const double dt = static_cast<double>(e.recv_ns - events.front().recv_ns) * 1e-9 / o.rate;
-    std::this_thread::sleep_until(
-        t0 + std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(dt)));
+    // A crafted recording may hold any recv_ns: the offset is bounded (a year) before it becomes
+    // a clock duration, and the wait ends at SIGINT/SIGTERM however long the gap.
+    constexpr double kMaxOffsetS = 3.2e7;
+    const double dt = std::min(
+        static_cast<double>(e.recv_ns - events.front().recv_ns) * 1e-9 / o.rate, kMaxOffsetS);
+    if (!wmr::component::sleep_until_or_stop(t0 + std::chrono::duration_cast<SteadyClock::duration>(
+                                                      std::chrono::duration<double>(dt)))) {
+      break;
+    }
     if (tracks[e.track]->publish(e.index) != bus::WriteResult::kOk) ++failed;
   }
   const double wall = std::chrono::duration<double>(SteadyClock::now() - t0).count();
+  if (wmr::component::stop_requested()) {
+    ctx.log->warn("interrupted after {:.3f} s", wall);
+    return 1;
+  }
   std::string unacked;
   for (const auto& t : tracks) {
     if (!t->wait_for_acks(std::chrono::seconds(5)))
@@ -170,15 +184,21 @@ int main(int argc, char** argv) {
       "replay", argc, argv,
       [&](CLI::App& app) {
         app.add_option("file", o.file, "the recording (FILE.db)")->required();
-        app.add_option("--rate", o.rate, "time scale: 2 = twice as fast")->capture_default_str();
+        app.add_option("--rate", o.rate, "time scale: 2 = twice as fast")
+            ->capture_default_str()
+            ->check(wmr::config::cli::number(1e-3, 1e6));
         app.add_option("--topics", o.topics, "topic or robot/topic to replay (default: all)")
             ->delimiter(',');
         app.add_option("--wait-readers", o.wait_readers,
                        "first wait until every topic has this many readers")
-            ->capture_default_str();
+            ->capture_default_str()
+            ->transform(wmr::config::cli::integer(0, 64));
         app.add_option("--wait-timeout-s", o.wait_timeout_s, "at most this long")
-            ->capture_default_str();
-        app.add_option("--settle-s", o.settle_s, "then this long more")->capture_default_str();
+            ->capture_default_str()
+            ->check(wmr::config::cli::seconds());
+        app.add_option("--settle-s", o.settle_s, "then this long more")
+            ->capture_default_str()
+            ->check(wmr::config::cli::seconds());
       },
       [&](wmr::component::Context& ctx) { return replay(ctx, o); });
 }

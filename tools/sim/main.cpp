@@ -16,8 +16,10 @@
 #include <map>
 
 #include "sim/report.hpp"
+#include "wmr/config/cli_checks.hpp"
 #include "wmr/config/run_settings.hpp"
 #include "wmr/config/task_file.hpp"
+#include "wmr/config/yaml_reader.hpp"
 #include "wmr/control/registry.hpp"
 #include "wmr/sim/runner.hpp"
 
@@ -45,6 +47,8 @@ void load_config_file(Options& o, wmr::control::ParamMap& params,
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument(o.config_file + ": " + e.what());
   }
+  // A key given twice (a gain in params, a setting in set) is refused with both lines.
+  wmr::config::YamlReader<std::invalid_argument>(o.config_file).check_document(root);
   auto number = [&](const YAML::Node& n, const std::string& what) {
     try {
       return n.as<double>();
@@ -179,7 +183,8 @@ int main(int argc, char** argv) {
   app.add_option("--task", o.task_file, "run a task file (deploy/tasks/*.yaml) instead");
   app.add_option("--law", o.laws, "law(s) to run (default: the paper's laws for the scenario)");
   app.add_option("--profile", o.profile, "robot profile: ideal | supermario");
-  app.add_option("--seed", o.seed, "seed of the emulator and the radio");
+  app.add_option("--seed", o.seed, "seed of the emulator and the radio")
+      ->transform(wmr::config::cli::integer(0, UINT64_MAX));
   app.add_flag("--json", o.json, "print JSON (one object per run)");
   app.add_option("--out", o.out_dir, "write each run's time series to DIR/<scenario>_<law>.csv");
   app.add_option("--param", o.params, "law parameter override name=value (repeatable)");

@@ -4,13 +4,16 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "wmr/bus/topics.hpp"
+#include "wmr/config/cli_checks.hpp"
 #include "wmr/config/run_settings.hpp"
 #include "wmr/config/task_file.hpp"
 
@@ -86,7 +89,9 @@ void add_common_options(CLI::App& app, CommonOptions& o, bool multi_robot) {
       ->check(CLI::IsMember({"lockstep", "realtime"}))
       ->default_str("lockstep");
   app.add_option("--profile", o.profile, "ideal|supermario")->capture_default_str();
-  app.add_option("--seed", o.seed, "random seed of the run")->capture_default_str();
+  app.add_option("--seed", o.seed, "random seed of the run")
+      ->capture_default_str()
+      ->transform(wmr::config::cli::integer(0, UINT64_MAX));
   app.add_option("--set", o.sets, "run setting key=value (as wmr sim --set)");
   app.add_option("--log-level", o.log_level, "trace|debug|info|warn|error|critical|off")
       ->capture_default_str()
@@ -162,6 +167,17 @@ bool stop_requested() noexcept {
 }
 void request_stop() noexcept {
   g_stop.store(true);
+}
+
+bool sleep_until_or_stop(std::chrono::steady_clock::time_point deadline) noexcept {
+  constexpr auto kSlice = std::chrono::milliseconds(20);  // the most a stop waits
+  for (;;) {
+    if (stop_requested()) return false;
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= deadline) return true;
+    std::this_thread::sleep_for(
+        std::min<std::chrono::steady_clock::duration>(deadline - now, kSlice));
+  }
 }
 
 int run_main(std::string_view component, int argc, char** argv,

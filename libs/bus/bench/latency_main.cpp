@@ -27,6 +27,7 @@
 
 #include "pingpong.hpp"
 #include "wmr/bus/participant.hpp"
+#include "wmr/config/cli_checks.hpp"
 
 extern char** environ;
 
@@ -309,14 +310,17 @@ int main(int argc, char** argv) {
   std::string role = "ping";
   EndpointSpec pong_spec;
   int parent = 0;
-  app.add_option("--samples", samples, "measured round trips per case (after warm-up)");
-  app.add_option("--warmup", warmup, "round trips before measuring");
+  app.add_option("--samples", samples, "measured round trips per case (after warm-up)")
+      ->transform(wmr::config::cli::integer(1, 100000000));
+  app.add_option("--warmup", warmup, "round trips before measuring")
+      ->transform(wmr::config::cli::integer(0, 100000000));
   app.add_option("--rounds", rounds,
                  "run the list of cases this many times, interleaved, pooling the round trips "
                  "(spreads a passing load evenly over bus and raw cases)")
-      ->check(CLI::Range(1, 20));
+      ->check(CLI::Range(1, 20))
+      ->transform(wmr::config::cli::integer(1, 1000));
   app.add_option("--domain", domain, "first DDS domain id; case i uses domain + i")
-      ->check(CLI::Range(0u, wmr::bus::kMaxDomainId - 9u));
+      ->transform(wmr::config::cli::integer(0, wmr::bus::kMaxDomainId - 9u));
   app.add_option("--cases", cases_csv,
                  "comma-separated cases (default: all): raw/fastdds-shm, bus/fastdds-shm, "
                  "raw/fastdds-udp, bus/fastdds-udp, raw/cyclonedds, bus/cyclonedds, ddsperf, "

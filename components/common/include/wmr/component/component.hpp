@@ -11,6 +11,7 @@
 
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -114,6 +115,9 @@ void install_stop_handlers();
 /// True once SIGINT or SIGTERM arrived, or request_stop() was called.
 bool stop_requested() noexcept;
 void request_stop() noexcept;
+/// Sleeps until `deadline` or a stop request, whichever comes first, so that a long wait (a gap
+/// in a replayed recording) stays interruptible. @returns false when a stop was requested.
+bool sleep_until_or_stop(std::chrono::steady_clock::time_point deadline) noexcept;
 
 /// The main of a component: parses the command line (common options plus those `add_options`
 /// adds), builds the logger, the run configuration and the participant, installs the signal

@@ -54,7 +54,7 @@ MATRIX = [
 ]
 METRICS = ["ok", "duration_s", "mean_ep_m", "max_ep_m", "settle_s", "inversions", "path_m",
            "sat_v_s", "sat_w_s", "final", "final_true", "final_error", "odometry_error_m",
-           "frames_lost"]
+           "frames_lost", "guard"]
 QUICK = [("forward_parking", "polar"), ("eight_matched", "dfl")]
 
 # The paper's claims, quoted (Sec. 5.5, Sec. 6, Table 7.1 rows "Achieved performance" and
@@ -251,24 +251,34 @@ def same_as_sim(r):
     return "✔ every number" if not d else "✘ " + ", ".join(d)
 
 
+def guard(j):
+    """The robot's command guard: refusals by kind and watchdog stops (no refusal is silent)."""
+    g = j.get("guard")
+    if g is None:
+        return "unknown"
+    kinds = ", ".join(f"{k.replace('_', ' ')} {g[k]}" for k in
+                      ("stale", "out_of_sequence", "out_of_range", "non_finite") if g[k])
+    return f"{g['refused']}" + (f" ({kinds})" if kinds else "") + f" / {g['watchdog_stops']}"
+
+
 def table_rows(results):
     head = ["experiment", "law", "settle (s)", "inversions", "path (m)", "v sat (s)",
-            "ω sat (s)", "mean ‖e_p‖", "max ‖e_p‖", "final error (odometry)", "run",
-            "= wmr sim", "paper"]
+            "ω sat (s)", "mean ‖e_p‖", "max ‖e_p‖", "final error (odometry)",
+            "refused / watchdog stops", "run", "= wmr sim", "paper"]
     rows = []
     for r in results:
         j = r["json"]
         paper = PAPER.get((r["scenario"], r["law"]), "")
         if j is None:
-            rows.append([r["scenario"], r["law"]] + ["–"] * 8
+            rows.append([r["scenario"], r["law"]] + ["–"] * 9
                         + ["BROKEN: see below", "–", paper])
             continue
         ok = "ok" if j["ok"] else "step failed: " + "; ".join(
             s["ended_by"] for s in j["steps"] if not s["ok"])
         rows.append([r["scenario"], r["law"], settle(r), str(j["inversions"]),
                      f"{j['path_m']:.2f}", f"{j['sat_v_s']:.2f}", f"{j['sat_w_s']:.2f}",
-                     cm(j["mean_ep_m"]), cm(j["max_ep_m"]), final_error(j), ok, same_as_sim(r),
-                     paper])
+                     cm(j["mean_ep_m"]), cm(j["max_ep_m"]), final_error(j), guard(j), ok,
+                     same_as_sim(r), paper])
     return head, rows
 
 

@@ -33,6 +33,7 @@
 #include "run/recording.hpp"
 #include "sim/report.hpp"
 #include "wmr/component/component.hpp"
+#include "wmr/config/cli_checks.hpp"
 #include "wmr/config/run_settings.hpp"
 #include "wmr/config/task_file.hpp"
 
@@ -94,8 +95,11 @@ wmr::launch::Deployment make_deployment(const Options& o, const wmr::task::Plan&
   d.components.push_back(component("supervisor", {o.task_file}, /*exit_with=*/true));
   // The robot starts when its clock has 3 readers (controller, planner, recorder) and its
   // encoders 2 (odometry, recorder): a reader that matched late would miss period 0.
-  std::vector<std::string> robot{"--initial-pose",      pose, "--wait-for", "3",
-                                 "--wait-for-encoders", "2"};
+  // --report: the guard's final counters, written at the robot's exit (the recorder may stop
+  // before the robot's last robot_status).
+  std::vector<std::string> robot{
+      "--initial-pose",      pose, "--wait-for", "3",
+      "--wait-for-encoders", "2",  "--report",   (run_dir / "robot.json").string()};
   if (o.driver == "serial") {
     // The wheel boards on a pty of their own; the robot reaches it through a link in the run's
     // folder, reopening it until the board has made it (--reconnect).
@@ -274,7 +278,16 @@ int run(Options& o) {
   auto rebuilt = wmr::run::rebuild(recording, o.robot, plan, config, o.mode == "lockstep",
                                    truth_source(o, plan, rec_dir / "board.jsonl"));
   for (const auto& w : rebuilt.warnings) std::cerr << "wmr run: warning: " << w << "\n";
-  const auto& r = rebuilt.result;
+  auto& r = rebuilt.result;
+  if (std::ifstream rf(rec_dir / "robot.json"); rf) {
+    try {
+      const auto c = nlohmann::json::parse(rf).at("commands");
+      r.guard = {c.at("accepted"),        c.at("non_finite"), c.at("out_of_range"),
+                 c.at("out_of_sequence"), c.at("stale"),      c.at("watchdog_stops")};
+    } catch (const nlohmann::json::exception& e) {
+      std::cerr << "wmr run: warning: the robot's report: " << e.what() << "\n";
+    }
+  }
   std::cout << (o.json ? wmr::report::to_json(r).dump(2) + "\n" : wmr::report::table({r}));
   std::cerr << "wmr run: " << plan.name << " in " << o.mode << " mode, domain " << *lo.domain
             << ": " << r.trace.size() << " periods in " << wall << " s wall\n";
@@ -308,7 +321,9 @@ int main(int argc, char** argv) {
                  "(repeatable; faults in real time only)");
   app.add_option("--profile", o.profile, "robot profile: ideal | supermario")
       ->capture_default_str();
-  app.add_option("--seed", o.seed, "seed of the emulator and the radio")->capture_default_str();
+  app.add_option("--seed", o.seed, "seed of the emulator and the radio")
+      ->capture_default_str()
+      ->transform(wmr::config::cli::integer(0, UINT64_MAX));
   app.add_option("--set", o.sets, "run configuration override key=value (repeatable)");
   app.add_option("--record", o.record, "keep the recording in FILE.db (docs/TELEMETRY.md)");
   app.add_flag("--json", o.json, "print the run as JSON (as wmr sim --json)");
@@ -321,7 +336,8 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", o.quiet,
                "components' log lines to the recording's launch.log (shown if the run breaks)");
   app.add_option("--grace-s", o.grace_s, "SIGINT → SIGKILL grace when stopping")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(wmr::config::cli::number(0, 60, "s"));
   CLI11_PARSE(app, argc, argv);
   try {
     return run(o);

@@ -216,6 +216,19 @@ Rebuilt rebuild(const fs::path& file, const std::string& robot, const task::Plan
   if (r.steps.empty()) throw std::runtime_error("recording: no step of the task started");
   r.metrics = sim::compute_metrics(plan, r.trace, ts);
   r.metrics.frames_lost = unmeasured;
+  // The robot's command guard: its last robot_status (published at its exit with the final
+  // counters), so that a run whose commands were all refused does not look like a success.
+  const auto rs = rec.read<bus::RobotStatus>(robot, "robot_status");
+  if (rs.empty()) {
+    out.warnings.push_back("no robot_status: the guard's counters are unknown (0 in the report)");
+  } else {
+    const auto last = std::max_element(rs.begin(), rs.end(), [](const auto& a, const auto& b) {
+      return std::make_pair(a.msg.period, a.msg.seq) < std::make_pair(b.msg.period, b.msg.seq);
+    });
+    const bus::RobotStatus& m = last->msg;
+    r.guard = {m.accepted,        m.non_finite, m.out_of_range,
+               m.out_of_sequence, m.stale,      m.watchdog_stops};
+  }
   return out;
 }
 

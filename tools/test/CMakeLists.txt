@@ -2,8 +2,9 @@
 # gtest_discover_tests keeps only the first of a list of labels (and drops what follows it, e.g.
 # TIMEOUT), so the second label comes from the directory.
 set_property(DIRECTORY PROPERTY LABELS tools)
-add_executable(wmr_tools_tests test_deployment.cpp test_domain_lock.cpp test_cli_checks.cpp)
-target_link_libraries(wmr_tools_tests PRIVATE wmr_launch CLI11::CLI11 GTest::gtest GTest::gtest_main
+add_executable(wmr_tools_tests test_deployment.cpp test_domain_lock.cpp test_report.cpp
+                               test_cli_checks.cpp)
+target_link_libraries(wmr_tools_tests PRIVATE wmr_launch wmr_report CLI11::CLI11 GTest::gtest GTest::gtest_main
                                               wmr_warnings)
 target_include_directories(wmr_tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/libs/config/include)
 target_compile_definitions(wmr_tools_tests PRIVATE WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

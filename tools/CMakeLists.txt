@@ -43,16 +43,16 @@ if(WMR_BUILD_TESTS)
                    /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/plot/test_wmr_plot.py)
   set_tests_properties(plot_recording PROPERTIES LABELS "tools;plot" TIMEOUT 300)
   if(TARGET wmr-recording-check)
-    # The fixture is a recording for the C++ reader too: every topic decodes as its message type.
+    # The fixture is a recording for the C++ reader too: every topic decodes as its message type,
+    # with exactly the rows the fixture promises (pipefail: the checker's exit code is not lost
+    # behind tee; the whole topic list is compared, not a sample of it).
     add_test(NAME plot_fixture_is_a_recording
-             COMMAND bash -c "set -e; d=$(mktemp -d); trap 'rm -rf $d' EXIT
+             COMMAND bash -c "set -eo pipefail; d=$(mktemp -d); trap 'rm -rf $d' EXIT
                '$<TARGET_FILE:wmr-sim>' eight_offset --law dfl --out $d >/dev/null
                /usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/plot/make_fixture_recording.py' $d/eight_offset_dfl.csv --law dfl --out $d/r.db >/dev/null
                '$<TARGET_FILE:wmr-recording-check>' $d/r.db | tee $d/out
-               grep -qx 'mario/ground_truth 2513' $d/out
-               grep -qx 'mario/reference 2513' $d/out
-               grep -qx 'mario/task 2' $d/out
-               grep -qx 'mario/robot_status 126' $d/out
+               grep '^mario/' $d/out | sort > $d/topics
+               printf '%s\\n' 'mario/clock 2513' 'mario/control_state 2513' 'mario/encoders 0' 'mario/ground_truth 2513' 'mario/pose 2513' 'mario/reference 2513' 'mario/robot_status 126' 'mario/task 2' 'mario/task_status 4' 'mario/wheel_cmd 0' | sort | diff - $d/topics
                /usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/plot/make_fixture_recording.py' $d/eight_offset_dfl.csv --law dfl --out $d/bad.db --no-format >/dev/null
                ! '$<TARGET_FILE:wmr-recording-check>' $d/bad.db 2>/dev/null")
     set_tests_properties(plot_fixture_is_a_recording PROPERTIES LABELS "tools;plot" TIMEOUT 60)

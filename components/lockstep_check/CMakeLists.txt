@@ -17,6 +17,11 @@ if(WMR_BUILD_TESTS)
   add_test(NAME components.lockstep.forward_parking_lossy_radio
            COMMAND bash ${_smoke} ${_bin} 124 forward_parking polar
                    -- --profile supermario --set radio.p_loss=0.1)
+  # The checker itself: a period that never arrived (dropped on purpose) fails the check.
+  add_test(NAME components.lockstep.checker_requires_every_period
+           COMMAND bash -c "out=$(WMR_LOCKSTEP_CHECK_DROP_PERIOD=17 bash '${_smoke}' '${_bin}' 125 forward_parking polar); rc=$?; echo \"$out\"; [[ $rc -eq 1 ]] && grep -q '\"missing\": 1,' <<<\"$out\"")
+  set_tests_properties(components.lockstep.checker_requires_every_period PROPERTIES
+                       LABELS "components" TIMEOUT 180)
   set_tests_properties(components.lockstep.forward_parking_lossy_radio
                        components.lockstep.forward_parking_polar
                        components.lockstep.eight_dfl_supermario

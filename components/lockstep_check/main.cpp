@@ -7,7 +7,8 @@
 // supervisor on the bus (docs/COMPONENTS.md: step 0 at start_period 0, step i+1 at e + 1 after
 // task_status{period = e}, an idle task at the end), records every pose{k} and ground_truth{k},
 // and compares them bit for bit with the trace: estimate and truth of every period, and the final
-// ones. Exit code 0 only if every received period is identical and the final period matches.
+// ones. Exit code 0 only if every period arrived (ground truth each, pose each measured one), each
+// is identical, and the final period matches.
 //
 // @system
 //   in:  <robot>/task_status, <robot>/pose, <robot>/ground_truth, <robot>/clock (to be counted
@@ -18,6 +19,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <thread>
@@ -25,6 +27,7 @@
 #include "wmr/bus/bus.hpp"
 #include "wmr/component/component.hpp"
 #include "wmr/component/convert.hpp"
+#include "wmr/config/cli_checks.hpp"
 #include "wmr/sim/runner.hpp"
 #include "wmr/sim/scenario.hpp"
 
@@ -85,9 +88,20 @@ int run(component::Context& ctx, const Options& o) {
   bus::Pose pm;
   bus::GroundTruth gm;
   bus::Clock cm;
+  // For testing this checker: WMR_LOCKSTEP_CHECK_DROP_PERIOD=K forgets what period K brought, as
+  // if it never arrived (the check must then fail).
+  std::optional<std::uint32_t> drop;
+  if (const char* d = std::getenv("WMR_LOCKSTEP_CHECK_DROP_PERIOD"); d != nullptr && *d != '\0') {
+    drop = static_cast<std::uint32_t>(
+        config::parse_decimal(d, "WMR_LOCKSTEP_CHECK_DROP_PERIOD", 0, 4294967295u));
+  }
   auto drain = [&] {
-    while (poses.take(pm)) estimate[pm.seq] = component::pose_of(pm);
-    while (truths.take(gm)) truth[gm.seq] = {gm.x, gm.y, gm.theta};
+    while (poses.take(pm)) {
+      if (pm.seq != drop) estimate[pm.seq] = component::pose_of(pm);
+    }
+    while (truths.take(gm)) {
+      if (gm.seq != drop) truth[gm.seq] = {gm.x, gm.y, gm.theta};
+    }
     while (clocks.take(cm)) {
     }
   };
@@ -140,6 +154,17 @@ int run(component::Context& ctx, const Options& o) {
       if (differ++ < 5) ctx.log->error("ground_truth{{{}}} differs from the reference", k);
     }
   }
+  // Every period must be there: a period that never arrived is a failure, not one fewer to compare.
+  std::size_t missing = 0;
+  for (std::uint32_t k = 0; k <= *last_period && k < ref.trace.size(); ++k) {
+    const bool want_pose = ref.trace[k].measured;  // odometry publishes measured periods only
+    if (truth.count(k) == 0 || (want_pose && estimate.count(k) == 0)) {
+      if (missing++ < 5) {
+        ctx.log->error("period {}: no {} received", k,
+                       truth.count(k) == 0 ? "ground_truth" : "pose");
+      }
+    }
+  }
   const bool periods_match = *last_period + 1 == ref.trace.size();
   const bool have_final = estimate.count(*last_period) && truth.count(*last_period);
   const bool final_same = have_final && same(estimate[*last_period], ref.metrics.final_estimate) &&
@@ -148,15 +173,16 @@ int run(component::Context& ctx, const Options& o) {
   const Pose2 ft = have_final ? truth[*last_period] : Pose2{};
   std::printf(
       "{\"scenario\": \"%s\", \"law\": \"%s\", \"periods\": %u, \"reference_periods\": %zu, "
-      "\"compared\": %zu, \"differ\": %zu,\n \"final_estimate\": [%.17g, %.17g, %.17g], "
+      "\"compared\": %zu, \"differ\": %zu, \"missing\": %zu,\n \"final_estimate\": [%.17g, %.17g, "
+      "%.17g], "
       "\"reference_final_estimate\": [%.17g, %.17g, %.17g],\n \"final_truth\": [%.17g, %.17g, "
       "%.17g], \"reference_final_truth\": [%.17g, %.17g, %.17g],\n \"identical\": %s}\n",
-      o.scenario.c_str(), o.law.c_str(), *last_period + 1, ref.trace.size(), compared, differ, fe.x,
-      fe.y, fe.theta, ref.metrics.final_estimate.x, ref.metrics.final_estimate.y,
+      o.scenario.c_str(), o.law.c_str(), *last_period + 1, ref.trace.size(), compared, differ,
+      missing, fe.x, fe.y, fe.theta, ref.metrics.final_estimate.x, ref.metrics.final_estimate.y,
       ref.metrics.final_estimate.theta, ft.x, ft.y, ft.theta, ref.metrics.final_truth.x,
       ref.metrics.final_truth.y, ref.metrics.final_truth.theta,
-      (differ == 0 && periods_match && final_same) ? "true" : "false");
-  return differ == 0 && periods_match && final_same && all_ok == ref.ok ? 0 : 1;
+      (differ == 0 && missing == 0 && periods_match && final_same) ? "true" : "false");
+  return differ == 0 && missing == 0 && periods_match && final_same && all_ok == ref.ok ? 0 : 1;
 }
 
 }  // namespace
@@ -169,7 +195,9 @@ int main(int argc, char** argv) {
         app.add_option("--scenario", o.scenario, "scenario (wmr-sim scenarios)")
             ->capture_default_str();
         app.add_option("--law", o.law, "law")->capture_default_str();
-        app.add_option("--timeout", o.timeout_s, "s for the whole run")->capture_default_str();
+        app.add_option("--timeout", o.timeout_s, "s for the whole run")
+            ->capture_default_str()
+            ->check(wmr::config::cli::seconds());
         app.add_flag("--print-initial-pose", o.print_initial_pose,
                      "print the plan's initial pose as x,y,theta and exit");
       },

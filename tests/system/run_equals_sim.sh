@@ -39,18 +39,22 @@ if [[ "${WMR_TRUNCATED_ERRORS:-0}" == 1 || -n "${WMR_UPLINK_LOSSES_ONLY:-}" ]]; 
   # A refusal's text travels in task_status.message (string<128>): the run's ended_by is the
   # simulator's cut at that bound; every other value must be equal.
   /usr/bin/python3 - "$WORK/sim.json" "$WORK/run.json" <<'PY' || fail_keep "the distributed run differs from wmr-sim"
+import sys as _sys
+def check(ok, *why):  # an explicit verdict: assert is a no-op under PYTHONOPTIMIZE
+    if not ok:
+        _sys.exit("FAIL: " + " ".join(str(w) for w in why))
 import json, sys
 sim, run = (json.load(open(f)) for f in sys.argv[1:3])
 for a, b in zip(sim["steps"], run["steps"]):
     if a["ended_by"].startswith("error: ") and a["ended_by"] != b["ended_by"]:
-        assert len(b["ended_by"]) >= 128 and a["ended_by"].startswith(b["ended_by"]), (a, b)
+        check(len(b["ended_by"]) >= 128 and a["ended_by"].startswith(b["ended_by"]), (a, b))
         print("ended_by cut at the message bound:", len(a["ended_by"]), "->", len(b["ended_by"]))
         b["ended_by"] = a["ended_by"]
 import os
 if os.environ.get("WMR_UPLINK_LOSSES_ONLY"):
     # frames_lost: the run sees the uplink's losses (unmeasured periods) only; the downlink's stay
     # inside the robot process. Every other value must be equal.
-    assert 0 < run["frames_lost"] <= sim["frames_lost"], (run["frames_lost"], sim["frames_lost"])
+    check(0 < run["frames_lost"] <= sim["frames_lost"], (run["frames_lost"], sim["frames_lost"]))
     print("frames_lost: sim (both ways) %d, run (uplink) %d" % (sim["frames_lost"], run["frames_lost"]))
     run["frames_lost"] = sim["frames_lost"]
 if sim != run:

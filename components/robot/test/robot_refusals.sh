@@ -36,32 +36,35 @@ cat "$WORK/probe.log" "$WORK/robot.log"
 [[ $rc -eq 0 ]] || fail "the probe exited with $rc"
 [[ $robot_rc -eq 0 ]] || fail "the robot exited with $robot_rc"
 /usr/bin/python3 - "$WORK/probe.json" "$WORK/robot.json" <<'PY' || fail "the robot did not refuse or stop as it must"
+import sys as _sys
+def check(ok, *why):  # an explicit verdict: assert is a no-op under PYTHONOPTIMIZE
+    if not ok:
+        _sys.exit("FAIL: " + " ".join(str(w) for w in why))
 import json, sys
 probe, robot = (json.load(open(f)) for f in sys.argv[1:3])
 got = robot["commands"]
 sent = probe["sent"]
 print("sent by expected verdict:", sent)
 print("robot's counters:", got)
-assert [c["i"] for c in probe["commands"]] == [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 21], \
-    "the probe skipped a period: %s" % [c["i"] for c in probe["commands"]]
-assert sent == {"accepted": 11, "non_finite": 2, "out_of_range": 1, "out_of_sequence": 2, "stale": 2}, sent
+check([c["i"] for c in probe["commands"]] == [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 21], "the probe skipped a period: %s" % [c["i"] for c in probe["commands"]])
+check(sent == {"accepted": 11, "non_finite": 2, "out_of_range": 1, "out_of_sequence": 2, "stale": 2}, sent)
 for reason in ("non_finite", "out_of_range", "out_of_sequence", "stale"):
-    assert got[reason] == sent[reason], "%s: robot %d, sent %d" % (reason, got[reason], sent[reason])
+    check(got[reason] == sent[reason], "%s: robot %d, sent %d" % (reason, got[reason], sent[reason]))
 # The valid ones of the plan, and the warm-up ones that reached the robot (at least the one that
 # made it move).
 warm = probe["warmup_commands"]
-assert sent["accepted"] + 1 <= got["accepted"] <= sent["accepted"] + warm, (got["accepted"], warm)
+check(sent["accepted"] + 1 <= got["accepted"] <= sent["accepted"] + warm, (got["accepted"], warm))
 k0, last, n = probe["k0"], probe["last_valid_seq"], probe["periods"]
 gt = {row[0]: (row[1], row[2]) for row in probe["ground_truth"]}
 missing = [k for k in range(k0 + 1, k0 + n) if k not in gt]
-assert not missing, "ground truth missing for %s" % missing
+check(not missing, "ground truth missing for %s" % missing)
 moving = [k for k in range(k0 + 1, last + 4) if gt[k][0] <= 0.0 or gt[k][1] == 0.0]
-assert not moving, "wheels stopped too early (refused commands must not stop them): %s" % moving
+check(not moving, "wheels stopped too early (refused commands must not stop them): %s" % moving)
 still = [k for k in range(last + 4, k0 + n) if gt[k] != (0.0, 0.0)]
-assert not still, "still moving %s after the last valid command of period %d" % (still, last)
+check(not still, "still moving %s after the last valid command of period %d" % (still, last))
 print("last valid command %d; moving through ground_truth{%d}, stopped from {%d} on"
       % (last, last + 3, last + 4))
-assert got["watchdog_stops"] >= (k0 + n) - (last + 4), got
+check(got["watchdog_stops"] >= (k0 + n) - (last + 4), got)
 PY
 shm_check || fail "Fast DDS files left in /dev/shm"
 echo OK

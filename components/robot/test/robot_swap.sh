@@ -91,6 +91,10 @@ for n in controller odometry_mario odometry_luigi planner_mario planner_luigi; d
   [[ $(grep -c "\] exit " "$WORK/$n.log") -eq 1 ]] || die "$n did not run exactly once"
 done
 /usr/bin/python3 - "$WORK/mario_1.json" "$WORK/mario_2.json" "$WORK/luigi.json" <<'PY' || die "the new robot was not served"
+import sys as _sys
+def check(ok, *why):  # an explicit verdict: assert is a no-op under PYTHONOPTIMIZE
+    if not ok:
+        _sys.exit("FAIL: " + " ".join(str(w) for w in why))
 import json, sys
 a, b, l = (json.load(open(f)) for f in sys.argv[1:4])
 print("first mario: periods %d..%d, %d accepted; new mario: periods %d..%d, %d accepted, "
@@ -98,12 +102,12 @@ print("first mario: periods %d..%d, %d accepted; new mario: periods %d..%d, %d a
       % (a["first_period"], a["next_period"] - 1, a["commands"]["accepted"], b["first_period"],
          b["next_period"] - 1, b["commands"]["accepted"], b["sense_to_actuate_us"]["count"],
          l["periods"], l["commands"]["accepted"]))
-assert a["first_period"] == 0 and a["commands"]["accepted"] >= 20, a
-assert a["next_period"] - 2 <= b["first_period"] <= a["next_period"], (a["next_period"], b["first_period"])
-assert b["periods"] >= 20 and b["commands"]["accepted"] >= 20, b
-assert b["sense_to_actuate_us"]["count"] >= 0.9 * b["periods"], b  # a loaded VM misses a few
-assert all(b["commands"][r] == 0 for r in ("non_finite", "out_of_range", "out_of_sequence")), b
-assert l["first_period"] == 0 and l["commands"]["accepted"] >= 100, l
+check(a["first_period"] == 0 and a["commands"]["accepted"] >= 20, a)
+check(a["next_period"] - 2 <= b["first_period"] <= a["next_period"], (a["next_period"], b["first_period"]))
+check(b["periods"] >= 20 and b["commands"]["accepted"] >= 20, b)
+check(b["sense_to_actuate_us"]["count"] >= 0.9 * b["periods"], b)  # a loaded VM misses a few
+check(all(b["commands"][r] == 0 for r in ("non_finite", "out_of_range", "out_of_sequence")), b)
+check(l["first_period"] == 0 and l["commands"]["accepted"] >= 100, l)
 PY
 shm_check || fail "Fast DDS files left in /dev/shm"
 echo OK

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <tuple>
+#include <type_traits>
 #include <vector>
 
 #include "wmr/telemetry/codec.hpp"
@@ -61,6 +63,64 @@ TEST(Codec, TaskRoundTripsExactly) {
   const auto row = encode(t);
   ASSERT_EQ(row.size(), columns<bus::Task>().size());
   EXPECT_EQ(decode<bus::Task>(row), t);
+}
+
+// Every field of a message set to a value no other field has (a counter), nested structs and
+// sequences (two elements each) included, so that a dropped, swapped or mistyped column is seen.
+template <class T>
+struct IsVector : std::false_type {};
+template <class T>
+struct IsVector<std::vector<T>> : std::true_type {};
+template <class T>
+struct IsBounded : std::false_type {};
+template <std::size_t N>
+struct IsBounded<bus::BoundedString<N>> : std::true_type {};
+
+template <class T>
+void fill_distinct(T& v, int& n) {
+  if constexpr (bus::Reflected<T>) {
+    std::apply([&](const auto&... fs) { (fill_distinct(v.*(fs.member), n), ...); },
+               fields_of(static_cast<const T*>(nullptr)));
+  } else if constexpr (std::is_same_v<T, bool>) {
+    v = true;  // the default is false
+  } else if constexpr (std::is_enum_v<T>) {
+    v = static_cast<T>(1 + n++ % 2);  // valid and not the default
+  } else if constexpr (std::is_integral_v<T>) {
+    v = static_cast<T>(100 + n++);  // fits an octet for the few fields there are
+  } else if constexpr (std::is_floating_point_v<T>) {
+    ++n;
+    v = n + 1.0 / 3.0 + 1e-7 * n;  // not a short decimal
+  } else if constexpr (IsBounded<T>::value) {
+    v = ("f" + std::to_string(n++)).c_str();
+  } else if constexpr (IsVector<T>::value) {
+    v.resize(2);
+    for (auto& e : v) fill_distinct(e, n);
+  } else {
+    static_assert(sizeof(T) == 0, "a field type the filler does not know");
+  }
+}
+
+template <std::size_t I = 0>
+void round_trip_every_type(int& types) {
+  if constexpr (I < std::tuple_size_v<bus::AllMessages>) {
+    using T = std::tuple_element_t<I, bus::AllMessages>;
+    T m{};
+    int n = 0;
+    fill_distinct(m, n);
+    EXPECT_FALSE(m == T{}) << T::kTypeName;
+    const auto row = encode(m);
+    EXPECT_EQ(row.size(), columns<T>().size()) << T::kTypeName;
+    EXPECT_EQ(decode<T>(row), m) << T::kTypeName;
+    ++types;
+    round_trip_every_type<I + 1>(types);
+  }
+}
+
+TEST(Codec, EveryTopicTypeEveryFieldDistinctRoundTrips) {
+  int types = 0;
+  round_trip_every_type(types);
+  EXPECT_EQ(types, static_cast<int>(std::tuple_size_v<bus::AllMessages>));
+  EXPECT_GE(types, 10);  // the 9 of issue 17 and robot_status
 }
 
 TEST(Codec, EveryTopicTypeRoundTrips) {

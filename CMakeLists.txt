@@ -11,6 +11,7 @@ endif()
 
 option(WMR_BUILD_TESTS "Build the tests" ON)
 option(WMR_BUILD_BENCHMARKS "Build the benchmarks (Google Benchmark)" ON)
+option(WMR_BUILD_FUZZERS "Build the fuzz targets with libFuzzer (clang; the fuzz preset)" OFF)
 
 # Every executable lands in build/<preset>/bin, where tools/wmr finds it.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
@@ -31,6 +32,7 @@ endif()
 add_subdirectory(libs)
 add_subdirectory(components)
 add_subdirectory(tools)
+add_subdirectory(fuzz)
 if(WMR_BUILD_TESTS)
   add_subdirectory(tests)
   include(WmrFormatCheck)

@@ -1,9 +1,12 @@
 #include "wmr/config/run_settings.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <functional>
 #include <map>
 #include <stdexcept>
+
+#include "wmr/util/format.hpp"
 
 namespace wmr::config {
 
@@ -25,7 +28,15 @@ const std::map<std::string, Setter>& setters() {
        [](RunConfig& c, double v) { c.command_path.limits.omega_max_radps = v; }},
       {"filter_tau_s", [](RunConfig& c, double v) { c.command_path.filter_tau_s = v; }},
       {"watchdog_periods",
-       [](RunConfig& c, double v) { c.watchdog_periods = static_cast<int>(v); }},
+       [](RunConfig& c, double v) {
+         // Checked before the conversion: a double beyond int's range is undefined behaviour
+         // (found by fuzz_run_settings: watchdog_periods=6.7e107).
+         if (!(v >= 1.0 && v <= 1000.0 && v == std::floor(v))) {
+           throw std::invalid_argument("--set watchdog_periods = " + format_number(v) +
+                                       ": expected an integer 1..1000 periods");
+         }
+         c.watchdog_periods = static_cast<int>(v);
+       }},
       {"radio",
        [](RunConfig& c, double v) {
          if (!as_bool(v)) {

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "wmr/config/run_settings.hpp"
 #include "wmr/config/task_file.hpp"
 #include "wmr/sim/runner.hpp"
 
@@ -106,6 +107,22 @@ TEST(TaskFile, HugeDurationsAreRefusedWithTheLine) {
   expect_error("steps:\n  - track: {path: eight}\n    law: dfl\n    duration_s: 90000\n",
                "duration_s = 90000", 4);
   EXPECT_NO_THROW((void)parse_task("steps:\n  - wait: 86400\n", "ok.yaml"));
+}
+
+// Found by fuzz_run_settings: `watchdog_periods=6.7e107` reached static_cast<int> (undefined
+// behaviour; UBSan: "outside the range of representable values of type 'int'").
+TEST(RunSettings, AnOutOfRangeWatchdogIsRefusedBeforeItsConversion) {
+  for (const char* bad : {"watchdog_periods=6.66667e+107", "watchdog_periods=-1",
+                          "watchdog_periods=0", "watchdog_periods=2.5", "watchdog_periods=nan"}) {
+    try {
+      (void)build_run_config("ideal", 1, {bad});
+      FAIL() << "accepted " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("watchdog_periods"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("1..1000"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(build_run_config("ideal", 1, {"watchdog_periods=5"}).watchdog_periods, 5);
 }
 
 TEST(TaskFile, MissingFileIsAClearError) {

@@ -276,6 +276,27 @@ TEST_F(RecordingTest, ExportsCsvPerTopic) {
   EXPECT_THROW(export_csv(Recording::open(file), dir_ / "csv2", {"mario/wheels"}), RecordingError);
 }
 
+// Found by fuzz_recording: a crafted `samples` count (the topics table) reached vector::reserve
+// (length_error escaped the reader). The count is a hint now; the rows are what is read.
+TEST_F(RecordingTest, ACraftedSampleCountIsNotTrustedAsASize) {
+  const fs::path file = dir_ / "count.db";
+  {
+    RecordingWriter w(file, {});
+    const auto id = w.add_topic(topic_spec<bus::Pose>("mario", "pose", "state"));
+    for (std::uint32_t k = 0; k < 3; ++k) w.append_message(id, 10 + k, pose(k));
+  }
+  for (const char* count : {"9223372036854775807", "-1", "1000000000000"}) {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
+    const std::string sql = std::string("UPDATE topics SET samples = ") + count;
+    ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+    std::vector<Stamped<bus::Pose>> rows;
+    ASSERT_NO_THROW(rows = Recording::open(file).read<bus::Pose>("mario", "pose")) << count;
+    EXPECT_EQ(rows.size(), 3u) << count;
+  }
+}
+
 // A crafted recording whose topic row names a robot or topic that is a path: the export refuses
 // it, naming the bad name and what is expected, and writes nothing at all.
 TEST_F(RecordingTest, ExportRefusesRobotAndTopicNamesThatArePaths) {

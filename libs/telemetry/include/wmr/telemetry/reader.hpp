@@ -1,6 +1,7 @@
 #pragma once
 /// @file Reading a recording (docs/TELEMETRY.md), every part of it, typed or row by row.
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -78,7 +79,9 @@ class Recording {
                            std::string(T::kTypeName));
     }
     std::vector<Stamped<T>> out;
-    out.reserve(s.samples);
+    // `samples` is the file's word (a crafted one may say 2^63: fuzz_recording found
+    // vector::reserve throwing length_error): a hint, bounded, never trusted as a size.
+    out.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(s.samples, 1u << 16)));
     std::uint64_t row = 0;
     for_each_row(s.table, [&](std::int64_t recv_ns, const std::vector<Value>& cells) {
       ++row;

@@ -51,6 +51,15 @@ for a, b in zip(sim["steps"], run["steps"]):
         print("ended_by cut at the message bound:", len(a["ended_by"]), "->", len(b["ended_by"]))
         b["ended_by"] = a["ended_by"]
 import os
+if os.environ.get("WMR_TRUNCATED_ERRORS") == "1":
+    # A law that refuses to start ends the run at once: the robot process has already begun the
+    # next period and applies the controller's stop command there, one accepted command more than
+    # the simulator, which stops at the step. Refusals and watchdog stops must be equal.
+    g, h = sim["guard"], run["guard"]
+    check(h["accepted"] in (g["accepted"], g["accepted"] + 1), "guard.accepted", g, h)
+    check({k: v for k, v in g.items() if k != "accepted"} ==
+          {k: v for k, v in h.items() if k != "accepted"}, "guard", g, h)
+    run["guard"] = g
 if os.environ.get("WMR_UPLINK_LOSSES_ONLY"):
     # frames_lost: the run sees the uplink's losses (unmeasured periods) only; the downlink's stay
     # inside the robot process. Every other value must be equal.

@@ -61,7 +61,9 @@ TEST_F(DomainLock, RemovedAtExit) {
   if (child == 0) {
     const unsigned d = pick_free_domain(190, 199);
     std::ofstream(runtime_ / "picked") << d;
-    std::exit(0);  // atexit handlers run
+    // Held while the process runs (else this test would pass for a lock file made elsewhere).
+    const bool held = fs::exists(runtime_ / "wmr" / ("domain-" + std::to_string(d) + ".lock"));
+    std::exit(held ? 0 : 3);  // atexit handlers run
   }
   int status = 0;
   ASSERT_EQ(::waitpid(child, &status, 0), child);

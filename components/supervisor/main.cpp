@@ -27,6 +27,7 @@
 #include "wmr/bus/bus.hpp"
 #include "wmr/component/component.hpp"
 #include "wmr/component/convert.hpp"
+#include "wmr/config/cli_checks.hpp"
 #include "wmr/config/task_file.hpp"
 #include "wmr/util/format.hpp"
 
@@ -224,14 +225,17 @@ int main(int argc, char** argv) {
                },
                "task file (deploy/tasks/*.yaml)")
             ->required();
-        app.add_option("--task-id", o.task_id, "task id of the messages (default: from the clock)");
+        app.add_option("--task-id", o.task_id, "task id of the messages (default: from the clock)")
+            ->transform(wmr::config::cli::integer(0, 4294967295u));
         app.add_option("--linger-s", o.linger_s,
                        "after the last task, wait at most this long for every reader to "
                        "acknowledge it")
-            ->capture_default_str();
+            ->capture_default_str()
+            ->check(wmr::config::cli::seconds());
         app.add_option("--end-delay-s", o.end_delay_s,
                        "wait this long after the last step's end before the idle task")
-            ->capture_default_str();
+            ->capture_default_str()
+            ->check(wmr::config::cli::seconds());
         if (const char* env = std::getenv("WMR_EXPECT"); env != nullptr) {
           o.expect = wmr::component::split_list(env);
         }
@@ -241,11 +245,12 @@ int main(int argc, char** argv) {
         app.add_option("--discovery-timeout-s", o.discovery_timeout_s,
                        "give up (exit 1, naming the missing) when the expected components are "
                        "not all discovered after this long")
-            ->check(CLI::Range(0.0, 3600.0))
-            ->capture_default_str();
+            ->capture_default_str()
+            ->check(wmr::config::cli::number(0, 3600, "s"));
         app.add_option("--wall-timeout-s", o.wall_timeout_s,
                        "give up after this long (wall clock; 0: never)")
-            ->capture_default_str();
+            ->capture_default_str()
+            ->check(wmr::config::cli::seconds());
       },
       [&](wmr::component::Context& ctx) { return supervise(ctx, o); });
 }

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "wmr/bus/bus.hpp"
+#include "wmr/config/cli_checks.hpp"
 #include "wmr/component/component.hpp"
 
 namespace {
@@ -113,10 +114,10 @@ int main(int argc, char** argv) {
             ->check(CLI::IsMember({"writer", "reader"}));
         app.add_option("--qos", o.qos, "QoS profile of the commands")->capture_default_str();
         app.add_option("--rate-hz", o.rate_hz, "commands per second")
-            ->check(CLI::Range(0.1, 1000.0))
+            ->check(wmr::config::cli::number(0.1, 1000.0, "Hz"))
             ->capture_default_str();
         app.add_option("--seconds", o.seconds, "how long the writer writes")
-            ->check(CLI::Range(1.0, 3600.0))
+            ->check(wmr::config::cli::seconds(1.0, 3600.0))
             ->capture_default_str();
       },
       [&](wmr::component::Context& ctx) {

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 
+#include "wmr/config/run_settings.hpp"
 #include "wmr/config/task_file.hpp"
 #include "wmr/sim/runner.hpp"
 
@@ -75,6 +76,53 @@ TEST(TaskFile, MalformedFilesAreRefusedWithLineAndReason) {
   expect_error("steps:\n  - wait: 2\n    law: dfl\n", "does not apply", 3);
   expect_error("stepz:\n  - wait: 2\n", "unknown key 'stepz'", 1);
   expect_error("steps:\n  - wait: two\n", "must be a number", 2);
+}
+
+TEST(TaskFile, DuplicateKeysAreRefusedWithBothLines) {
+  // In a step: yaml-cpp keeps both, n["law"] would take the first.
+  expect_error(
+      "steps:\n  - posture: [0, 0, 0]\n    law: polar\n    law: dfl_posture\n"
+      "    duration_s: 3\n",
+      "duplicate key 'law' (first at line 3, again at line 4)", 4);
+  // In params: the reader's map would keep the last.
+  expect_error(
+      "steps:\n  - posture: [0, 0, 0]\n    law: polar\n    params:\n      k1: 1\n"
+      "      k1: 2\n    duration_s: 3\n",
+      "duplicate key 'k1' (first at line 5, again at line 6)", 6);
+  // At the top.
+  expect_error("steps:\n  - wait: 1\nsteps:\n  - wait: 2\n",
+               "duplicate key 'steps' (first at line 1, again at line 3)", 3);
+  // In flow style too.
+  expect_error("steps:\n  - {wait: 1, wait: 2}\n", "duplicate key 'wait'", 2);
+  // Non-scalar keys are not names.
+  expect_error("steps:\n  - {[a]: 1}\n", "a key must be a plain name", 2);
+}
+
+TEST(TaskFile, HugeDurationsAreRefusedWithTheLine) {
+  expect_error(
+      "steps:\n  - posture: [0, 0, 0]\n    law: polar\n    until: {terminal_bounds: true}\n"
+      "    timeout_s: 1e19\n",
+      "expected at most 86400 s", 5);
+  expect_error("steps:\n  - wait: 1e300\n", "expected at most 86400 s", 2);
+  expect_error("steps:\n  - track: {path: eight}\n    law: dfl\n    duration_s: 90000\n",
+               "duration_s = 90000", 4);
+  EXPECT_NO_THROW((void)parse_task("steps:\n  - wait: 86400\n", "ok.yaml"));
+}
+
+// Found by fuzz_run_settings: `watchdog_periods=6.7e107` reached static_cast<int> (undefined
+// behaviour; UBSan: "outside the range of representable values of type 'int'").
+TEST(RunSettings, AnOutOfRangeWatchdogIsRefusedBeforeItsConversion) {
+  for (const char* bad : {"watchdog_periods=6.66667e+107", "watchdog_periods=-1",
+                          "watchdog_periods=0", "watchdog_periods=2.5", "watchdog_periods=nan"}) {
+    try {
+      (void)build_run_config("ideal", 1, {bad});
+      FAIL() << "accepted " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("watchdog_periods"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("1..1000"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(build_run_config("ideal", 1, {"watchdog_periods=5"}).watchdog_periods, 5);
 }
 
 TEST(TaskFile, MissingFileIsAClearError) {

@@ -18,8 +18,8 @@
 #include <vector>
 
 #include "wmr/bus/bus.hpp"
-#include "wmr/config/cli_checks.hpp"
 #include "wmr/component/component.hpp"
+#include "wmr/config/cli_checks.hpp"
 
 namespace {
 

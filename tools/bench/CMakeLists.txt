@@ -18,7 +18,8 @@ endif()
 add_executable(wmr-bench-serial serial.cpp)
 target_link_libraries(wmr-bench-serial PRIVATE wmr_launch wmr_serial CLI11::CLI11
                                                nlohmann_json::nlohmann_json wmr_warnings)
-target_include_directories(wmr-bench-serial PRIVATE ${PROJECT_SOURCE_DIR}/libs/config/include)
+target_include_directories(wmr-bench-serial PRIVATE ${PROJECT_SOURCE_DIR}/libs/config/include
+                                 ${PROJECT_SOURCE_DIR}/libs/core/include)
 add_dependencies(wmr-bench-serial wmr-board)
 if(WMR_BUILD_TESTS)
   # Smoke: 40 periods; every figure there and the model's prediction within 10 % (the measurement

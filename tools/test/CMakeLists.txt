@@ -6,7 +6,8 @@ add_executable(wmr_tools_tests test_deployment.cpp test_domain_lock.cpp test_rep
                                test_cli_checks.cpp)
 target_link_libraries(wmr_tools_tests PRIVATE wmr_launch wmr_report CLI11::CLI11 GTest::gtest GTest::gtest_main
                                               wmr_warnings)
-target_include_directories(wmr_tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/libs/config/include)
+target_include_directories(wmr_tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/libs/config/include
+                                 ${PROJECT_SOURCE_DIR}/libs/core/include)
 target_compile_definitions(wmr_tools_tests PRIVATE WMR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(wmr_tools_tests TEST_PREFIX "tools." DISCOVERY_TIMEOUT 60
                      PROPERTIES LABELS unit TIMEOUT 60)

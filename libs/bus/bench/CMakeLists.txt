@@ -13,4 +13,5 @@ add_executable(wmr-bench-latency latency_main.cpp bus_endpoint.cpp)
 target_link_libraries(wmr-bench-latency PRIVATE wmr::bus wmr_bench_raw_fastdds
                                                 wmr_bench_raw_cyclonedds CLI11::CLI11 wmr_warnings)
 # cli_checks.hpp (header-only) from libs/config: the options' values checked with their range
-target_include_directories(wmr-bench-latency PRIVATE ${PROJECT_SOURCE_DIR}/libs/config/include)
+target_include_directories(wmr-bench-latency PRIVATE ${PROJECT_SOURCE_DIR}/libs/config/include
+                                 ${PROJECT_SOURCE_DIR}/libs/core/include)

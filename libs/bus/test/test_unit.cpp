@@ -186,16 +186,19 @@ TEST(BusProfiles, CycloneYamlParsesTheShippedProfiles) {
   EXPECT_EQ(p[1].flow->bytes_per_period, 240u);
 }
 
+/// The error of loading `text` as a QoS YAML file ("no error" if it loads).
+std::string qos_yaml_error(const std::string& text) {
+  const TempFile f("q.yaml", text);
+  try {
+    internal::load_qos_yaml(f.path());
+  } catch (const std::invalid_argument& e) {
+    return std::string(e.what());
+  }
+  return std::string("no error");
+}
+
 TEST(BusProfiles, BadYamlValuesAreNamed) {
-  const auto error_of = [](const std::string& text) {
-    const TempFile f("q.yaml", text);
-    try {
-      internal::load_qos_yaml(f.path());
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  const auto error_of = qos_yaml_error;
   EXPECT_NE(error_of("version: 1\nprofiles:\n  r: {reliability: sometimes}\n").find("sometimes"),
             std::string::npos);
   EXPECT_NE(error_of("version: 1\nprofiles:\n  r: {deadline_ms: -3}\n").find("deadline_ms"),
@@ -209,15 +212,7 @@ TEST(BusProfiles, BadYamlValuesAreNamed) {
 }
 
 TEST(BusProfiles, DuplicateYamlKeysAreRefusedWithBothLines) {
-  const auto error_of = [](const std::string& text) {
-    const TempFile f("q.yaml", text);
-    try {
-      internal::load_qos_yaml(f.path());
-    } catch (const std::invalid_argument& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  const auto error_of = qos_yaml_error;
   // A policy given twice: the loop over the map would apply both, the last winning.
   const auto policy = error_of("version: 1\nprofiles:\n  r:\n    depth: 1\n    depth: 5\n");
   EXPECT_NE(policy.find(":5: duplicate key 'depth' (first at line 4, again at line 5)"),

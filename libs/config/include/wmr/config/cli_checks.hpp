@@ -17,15 +17,9 @@
 #include <string>
 #include <string_view>
 
-namespace wmr::config {
+#include "wmr/util/format.hpp"
 
-namespace detail {
-inline std::string cli_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-}  // namespace detail
+namespace wmr::config {
 
 /// `text` as an integer in [lo, hi], decimal digits only (no sign, space or prefix; leading zeros
 /// are read as decimal: `010` is 10). @throws std::invalid_argument "WHAT = 'TEXT': expected an
@@ -59,8 +53,8 @@ inline double parse_number(std::string_view text, std::string_view what, double 
   if (text.empty() || r.ec != std::errc() || r.ptr != end || !std::isfinite(v) || v < lo ||
       v > hi) {
     throw std::invalid_argument(std::string(what) + " = '" + std::string(text) +
-                                "': expected a finite number in [" + detail::cli_number(lo) + ", " +
-                                detail::cli_number(hi) + "]" +
+                                "': expected a finite number in [" + format_number(lo) + ", " +
+                                format_number(hi) + "]" +
                                 (unit.empty() ? "" : " " + std::string(unit)));
   }
   return v;
@@ -94,7 +88,7 @@ inline CLI::Validator number(double lo, double hi, std::string unit = "") {
         }
         return std::string();
       },
-      "NUMBER in [" + detail::cli_number(lo) + ", " + detail::cli_number(hi) + "]" +
+      "NUMBER in [" + format_number(lo) + ", " + format_number(hi) + "]" +
           (unit.empty() ? "" : " " + unit));
 }
 

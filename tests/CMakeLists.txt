@@ -170,6 +170,12 @@ wmr_run_equals_sim(run_equals_sim.netns.mixed.eight_offset.supermario 120 0
 wmr_run_equals_sim(run_equals_sim.netns.discovery_server.forward_parking_polar.supermario 120 0
                    ${WMR_TASKS}/forward_parking_polar.yaml supermario --hosts netns
                    --discovery server)
+foreach(t IN ITEMS eight_matched.supermario cyclonedds.parallel_parking_dfl.supermario
+                   mixed.eight_offset.supermario discovery_server.forward_parking_polar.supermario)
+  # Skipped (exit 77, with the reason) where network namespaces cannot be made.
+  set_tests_properties(system.run_equals_sim.netns.${t} PROPERTIES SKIP_RETURN_CODE 77
+                       LABELS "system;netns")
+endforeach()
 # Real time across the hosts, teardown on every exit path, the address allow-list, and what a
 # broken network does (domains 212-217).
 set(d 212)
@@ -177,6 +183,7 @@ foreach(c IN ITEMS realtime teardown allowlist linkdown dsrestart radio)
   add_test(NAME system.netns.${c}
            COMMAND ${WMR_SYS}/netns.sh ${WMR_BIN} ${d} ${c} ${WMR_TASKS}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(system.netns.${c} PROPERTIES LABELS "system;netns" TIMEOUT 180)
+  set_tests_properties(system.netns.${c} PROPERTIES LABELS "system;netns" TIMEOUT 180
+                                                    SKIP_RETURN_CODE 77)
   math(EXPR d "${d} + 1")
 endforeach()

@@ -33,3 +33,15 @@ shm_check() {
 }
 
 fail() { echo "FAIL: $*" >&2; shm_check || true; exit 1; }
+
+# Network namespaces (the multi-host tests): exit 77 (ctest: skipped, shown as such) when this
+# machine cannot make them — not root, or no permission for `ip netns add` — with the reason.
+require_netns() {
+  [[ "$(id -u)" == 0 ]] || { echo "SKIP: network namespaces need root"; exit 77; }
+  local probe="wmrprobe$$"
+  if ! ip netns add "$probe" 2>/dev/null; then
+    echo "SKIP: ip netns add is not permitted here"
+    exit 77
+  fi
+  ip netns del "$probe"
+}

@@ -27,7 +27,7 @@ cleanup() {
   rm -rf "$WORK"
 }
 trap cleanup EXIT
-[[ "$(id -u)" == 0 ]] || fail "needs root (ip netns)"
+require_netns
 
 no_leftovers() {
   local left

@@ -9,6 +9,7 @@ set -uo pipefail
 source "$(dirname "$0")/common.sh"
 BIN="$1" DOMAIN="$2" TASK="$3" PROFILE="$4" EXPECT="$5"
 shift 5
+[[ " $* " == *" --hosts netns "* ]] && require_netns
 WORK="$(mktemp -d /tmp/wmr-systest-XXXXXX)"
 # Kept when the test fails (the recording and the components' launch.log tell why).
 trap 'if [[ ${KEEP:-0} == 1 ]]; then echo "kept $WORK" >&2; else rm -rf "$WORK"; fi' EXIT

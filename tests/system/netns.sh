@@ -9,7 +9,8 @@
 #              SIGKILL of the run
 #   allowlist  a deployment naming a wildcard, a multicast address, or an address its host does
 #              not have: each refused with its message; a Cyclone component on a host with
-#              another network names it (Cyclone 0.10 receives on 0.0.0.0)
+#              another network names it (Cyclone 0.10 receives on 0.0.0.0), and the generated
+#              firewall drops what that network sends to the DDS ports
 #   linkdown   the robot's link down for 1 s mid-run: the wheels stop (watchdog, 3 periods), the
 #              run resumes and reaches its goal
 #   dsrestart  the discovery server killed mid-run: restarted by the launcher, the run goes on
@@ -149,24 +150,51 @@ EOF
     grep -q "controller .*breaks the address guard" <<<"$out" &&
       fail "the controller refused its own, correct address: $out"
     # What the guard cannot close: a Cyclone participant receives on every address of its
-    # host (0.0.0.0). A host with another network: the Cyclone component says so, naming it;
-    # the Fast DDS one binds its own address only and says nothing.
-    ip -n "$PREFIX-robot" link add extra0 type veth peer name extra1 &&
+    # host (0.0.0.0). The robot's host gets a second network, to an intruder namespace
+    # (PREFIX-intruder: wmr-netns down removes it too). The Cyclone component says so, naming
+    # it; the Fast DDS one binds its own address only and says nothing. Then the generated
+    # firewall (--print-firewall) drops what the intruder sends to the DDS ports, while the
+    # deployment's own traffic passes.
+    ip netns add "$PREFIX-intruder" &&
+      ip -n "$PREFIX-robot" link add extra0 type veth peer name eth0 netns "$PREFIX-intruder" &&
       ip -n "$PREFIX-robot" addr add 192.168.77.1/24 dev extra0 &&
-      ip -n "$PREFIX-robot" link set extra0 up || fail "cannot add a second network to the robot"
+      ip -n "$PREFIX-robot" link set extra0 up &&
+      ip -n "$PREFIX-intruder" addr add 192.168.77.2/24 dev eth0 &&
+      ip -n "$PREFIX-intruder" link set eth0 up || fail "cannot add a second network to the robot"
     deployment 10.77.0.1 | sed 's/executable: wmr-robot,/executable: wmr-robot, backend: cyclonedds,/' \
       > "$WORK/exposed.yaml"
+    "$BIN/wmr-launch" "$WORK/exposed.yaml" --host robot --print-firewall --domain "$DOMAIN" \
+      > "$WORK/fw.nft" || fail "--print-firewall failed"
     "$BIN/wmr-launch" "$WORK/exposed.yaml" --netns "$PREFIX" --domain "$DOMAIN" > "$WORK/err" 2>&1 &
     RUN_PID=$!
     wait_for_line "$WORK/err" 30 "robot .*backend cyclonedds"
     wait_for_line "$WORK/err" 30 "controller .*backend fastdds"
-    kill -INT "$RUN_PID"
-    finish_run
     grep "receives on every address" "$WORK/err"
     grep -q "robot .*receives on every address of this machine, also on 192.168.77.1 (extra0)" \
       "$WORK/err" || fail "the Cyclone robot did not name the other network: $(cat "$WORK/err")"
     grep -q "controller .*receives on every address" "$WORK/err" &&
       fail "the Fast DDS controller claimed an exposure"
+    ip netns exec "$PREFIX-robot" nft -f "$WORK/fw.nft" || fail "nft -f of the generated firewall"
+    port="$(ip netns exec "$PREFIX-robot" ss -ulnp | grep wmr-robot | grep -o '0\.0\.0\.0:[0-9]*' |
+            head -n 1 | cut -d: -f2)"
+    [[ -n "$port" ]] || fail "no 0.0.0.0 socket of the Cyclone robot: $(ip netns exec "$PREFIX-robot" ss -ulnp)"
+    for i in 1 2 3 4 5; do
+      ip netns exec "$PREFIX-intruder" bash -c "echo RTPS-junk-$i > /dev/udp/192.168.77.1/$port"
+    done
+    counters() { ip netns exec "$PREFIX-robot" nft list chain inet wmr_dds input; }
+    dropped="$(counters | grep ' drop' | grep -o 'packets [0-9]*' | awk '{print $2}')"
+    echo "intruder → 192.168.77.1:$port: $dropped dropped"
+    [[ -n "$dropped" && "$dropped" -ge 5 ]] || fail "the firewall did not drop the intruder's datagrams: $(counters)"
+    accepted=0
+    for _ in $(seq 100); do
+      accepted="$(counters | grep ' accept' | grep -o 'packets [0-9]*' | awk '{print $2}')"
+      [[ "$accepted" -gt 0 ]] && break
+      sleep 0.1
+    done
+    echo "from the deployment's hosts: $accepted accepted"
+    [[ "$accepted" -gt 0 ]] || fail "the firewall let none of the deployment's own traffic in: $(counters)"
+    kill -INT "$RUN_PID"
+    finish_run
     "$BIN/wmr-netns" down "$PREFIX"
     no_leftovers "after the allow-list cases"
     ;;

@@ -32,6 +32,12 @@ inline constexpr const char* kDiscoveryServerProfile = "wmr_discovery_server";
 /// The GUID prefix of the discovery server (fast-discovery-server -i 0), which clients name.
 inline constexpr const char* kDiscoveryServerPrefix = "44.53.00.5f.45.50.52.4f.53.49.4d.41";
 
+/// An nftables ruleset for `host` (`nft -f`): DDS's UDP ports of `domain` (7400 + 250·domain and
+/// the 249 after it) and the discovery server's port accept only loopback and the hosts'
+/// addresses; anything else sent to them is dropped and counted. What closes Cyclone DDS 0.10's
+/// 0.0.0.0 receive sockets to the networks a deployment does not name (docs/BUS.md).
+std::string firewall_nft(const Deployment& d, const HostSpec& host, unsigned domain);
+
 /// The addresses of every host: what the address guard allows (WMR_DDS_ALLOW).
 std::vector<std::string> host_addresses(const Deployment& d);
 

@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
   std::string host;
   std::string netns;
   std::string print_dds;
+  bool print_firewall = false;
   app.add_option("deployment", file, "deployment file (deploy/deployments/*.yaml)")->required();
   app.add_option("--domain", domain, "DDS domain id of every component (WMR_DOMAIN)")
       ->transform(wmr::config::cli::integer(0, 232));
@@ -45,6 +46,9 @@ int main(int argc, char** argv) {
                  "print the generated DDS file of --host (fastdds, cyclonedds) or the discovery "
                  "server's profile, start nothing")
       ->check(CLI::IsMember({"fastdds", "cyclonedds", "discovery_server"}));
+  app.add_flag("--print-firewall", print_firewall,
+               "print the nftables ruleset of --host (DDS ports of the domain open to the hosts "
+               "only: nft -f), start nothing");
   app.add_flag("--check", check, "validate the file and the executables, print it, start nothing");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -68,6 +72,12 @@ int main(int argc, char** argv) {
     o.host = host;
     if (!netns.empty()) {
       for (const auto& h : d.hosts) o.netns_of[h.name] = netns + "-" + h.name;
+    }
+    if (print_firewall) {
+      if (host.empty()) throw wmr::launch::DeploymentError("--print-firewall: give --host NAME");
+      const unsigned dom = domain ? *domain : d.domain.value_or(0);
+      std::cout << wmr::launch::firewall_nft(d, d.host(host), dom);
+      return 0;
     }
     if (!print_dds.empty()) {
       if (print_dds == "discovery_server") {

@@ -183,6 +183,10 @@ void install_stop_handlers() {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  // A launcher that died (SIGKILL) leaves its components' output pipes without a reader: their
+  // last log lines must not kill them (SIGPIPE) before they shut down and free their shared
+  // memory. Writes then fail with EPIPE, which logging ignores.
+  signal(SIGPIPE, SIG_IGN);
 }
 
 bool stop_requested() noexcept {

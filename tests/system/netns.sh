@@ -175,8 +175,9 @@ EOF
     grep -q "controller .*receives on every address" "$WORK/err" &&
       fail "the Fast DDS controller claimed an exposure"
     ip netns exec "$PREFIX-robot" nft -f "$WORK/fw.nft" || fail "nft -f of the generated firewall"
-    port="$(ip netns exec "$PREFIX-robot" ss -ulnp | grep wmr-robot | grep -o '0\.0\.0\.0:[0-9]*' |
-            head -n 1 | cut -d: -f2)"
+    # The local address column ($4) of the robot's sockets: one bound to 0.0.0.0.
+    port="$(ip netns exec "$PREFIX-robot" ss -ulnp |
+            awk '/wmr-robot/ && $4 ~ /^0\.0\.0\.0:[0-9]+$/ { split($4, a, ":"); print a[2]; exit }')"
     [[ -n "$port" ]] || fail "no 0.0.0.0 socket of the Cyclone robot: $(ip netns exec "$PREFIX-robot" ss -ulnp)"
     for i in 1 2 3 4 5; do
       ip netns exec "$PREFIX-intruder" bash -c "echo RTPS-junk-$i > /dev/udp/192.168.77.1/$port"

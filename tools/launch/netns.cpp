@@ -187,8 +187,12 @@ void NetnsSet::up() {
 }
 
 void NetnsSet::down() noexcept {
+  remove_namespaces(prefix_);
+}
+
+void remove_namespaces(const std::string& prefix) noexcept {
   try {
-    for (const auto& ns : namespaces_with_prefix(prefix_)) {
+    for (const auto& ns : namespaces_with_prefix(prefix)) {
       (void)run_command({"ip", "netns", "del", ns});  // its veth ends and qdiscs go with it
     }
   } catch (...) {

@@ -72,6 +72,9 @@ class NetnsSet {
   bool made_ = false;
 };
 
+/// Deletes every network namespace PREFIX-* (and with them their veths and qdiscs). Never throws.
+void remove_namespaces(const std::string& prefix) noexcept;
+
 /// The network namespaces whose name starts with PREFIX- (`ip netns list`).
 std::vector<std::string> namespaces_with_prefix(const std::string& prefix);
 

@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   try {
     if (*down) {
-      wmr::launch::NetnsSet({prefix, {{"x", "10.0.0.1"}}}).down();
+      wmr::launch::remove_namespaces(prefix);
       const auto left = wmr::launch::namespaces_with_prefix(prefix);
       for (const auto& n : left) std::cerr << "wmr-netns: still there: " << n << "\n";
       return left.empty() ? 0 : 1;

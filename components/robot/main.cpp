@@ -30,13 +30,16 @@ int main(int argc, char** argv) {
             ->check(CLI::PositiveNumber)
             ->check(wmr::config::cli::number(0.001, 3600, "s"));
         wmr::component::add_initial_pose_option(app, o.initial_pose);
+        app.add_flag("--wait-readers", o.wait_readers,
+                     "real time: wait for --wait-for clock and --wait-for-encoders readers and a "
+                     "wheel_cmd writer before period 0 (lockstep always waits)");
         app.add_option("--wait-for", o.wait_clock_readers,
-                       "lockstep: clock readers to match before period 0 (controller, planner, "
+                       "clock readers to match before period 0 (controller, planner, "
                        "recorder, ...)")
             ->capture_default_str()
             ->transform(wmr::config::cli::integer(0, 64));
         app.add_option("--wait-for-encoders", o.wait_encoder_readers,
-                       "lockstep: encoder readers to match before period 0")
+                       "encoder readers to match before period 0")
             ->capture_default_str()
             ->transform(wmr::config::cli::integer(0, 64));
         app.add_option("--match-timeout", o.match_timeout_s, "s to wait for the readers")

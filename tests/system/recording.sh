@@ -90,7 +90,8 @@ head -1 "$WORK/csv/mario/pose.csv" | grep -q '^recv_ns,robot,seq,stamp_ns,x,y,th
 REC_PID=$!
 "$BIN/wmr-replay" "$WORK/a.db" --domain "$DOMAIN" --rate 5 --wait-readers 1 > "$WORK/replay.log" \
   2>&1 || { cat "$WORK/replay.log" >&2; fail "wmr-replay failed"; }
-sleep 0.5
+# No sleep: wmr-replay exits 0 only once the recorder acknowledged every sample (reliable readers),
+# and the recorder takes what it holds before it closes the file.
 kill -INT "$REC_PID"
 wait "$REC_PID" || { cat "$WORK/rec_b.log" >&2; fail "the second recorder failed"; }
 REC_PID=""

@@ -36,15 +36,18 @@ for r in mario luigi; do
   start "planner_$r" "$BIN/wmr-planner" "${c[@]}" --robot $r
   start "supervisor_$r" "$BIN/wmr-supervisor" "$TASK" "${c[@]}" --robot $r
 done
-sleep 1  # every reader up before the robots start (real time does not wait for them)
-start robot_luigi "$BIN/wmr-robot" "${c[@]}" --robot luigi --initial-pose-from "$TASK" \
+# Every robot starts once its readers are up (clock: controller + planner; encoders: odometry)
+# and the controller's wheel_cmd writer matched: --wait-readers, no fixed sleep.
+w=(--wait-readers --wait-for 2 --wait-for-encoders 1)
+start robot_luigi "$BIN/wmr-robot" "${c[@]}" "${w[@]}" --robot luigi --initial-pose-from "$TASK" \
   --report "$WORK/luigi.json"
-start robot_mario_1 "$BIN/wmr-robot" "${c[@]}" --robot mario --initial-pose-from "$TASK" \
+start robot_mario_1 "$BIN/wmr-robot" "${c[@]}" "${w[@]}" --robot mario --initial-pose-from "$TASK" \
   --report "$WORK/mario_1.json"
 others=(controller odometry_mario odometry_luigi planner_mario planner_luigi supervisor_mario
         supervisor_luigi robot_luigi)
 
-# Discovery takes a moment: swap 1.5 s after the first robot was served.
+# The scenario: swap 1.5 s (30 periods) after the first robot was served (a delay of the
+# scenario, not a wait for an event).
 served() {  # served NAME: waits up to 20 s for its first accepted command
   for _ in $(seq 200); do
     grep -q "first command accepted" "$WORK/$1.log" && return 0
@@ -61,10 +64,9 @@ wait "$(pid robot_mario_1)"; rc=$?
 for n in "${others[@]}"; do alive "$n" || die "$n ended when the robot was stopped"; done
 pose="$(/usr/bin/python3 -c 'import json,sys; p=json.load(open(sys.argv[1]))["true_pose"]; print("%r,%r,%r" % (p["x"], p["y"], p["theta"]))' "$WORK/mario_1.json")" \
   || die "no report of the first mario robot"
-sleep 0.3
-start robot_mario_2 "$BIN/wmr-robot" "${c[@]}" --robot mario --resume --initial-pose "$pose" \
+start robot_mario_2 "$BIN/wmr-robot" "${c[@]}" "${w[@]}" --robot mario --resume --initial-pose "$pose" \
   --report "$WORK/mario_2.json"
-sleep 1
+served robot_mario_2 || die "the new mario robot was not served in 20 s"
 for n in "${others[@]}"; do alive "$n" || die "$n ended after the new robot started"; done
 
 # Both tasks must succeed (the supervisors exit 0), within 40 s.

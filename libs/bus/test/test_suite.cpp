@@ -110,16 +110,23 @@ TEST(BusQos, RadioKeepsOnlyTheLatestCommand) {
   Writer<WheelCommand> writer(*pub, "suite/wheel_cmd", qos::kRadio);
   ASSERT_TRUE(writer.wait_for_match(1, 5s));
   ASSERT_TRUE(reader.wait_for_match(1, 5s));
+  // A burst of ten, then one look at the reader's history. Only a look that finds the burst's
+  // newest command judges (a loaded machine may not have delivered it yet: then the burst is
+  // repeated, up to 20 times); it must find that command alone. Keep-all would show up to ten.
   WheelCommand c = make_sample<WheelCommand>(0);
-  for (std::uint32_t i = 1; i <= 10; ++i) {
-    c.seq = i;
-    ASSERT_EQ(writer.write(c), WriteResult::kOk);
+  std::uint32_t seq = 0;
+  for (int burst = 0; burst < 20; ++burst) {
+    for (int i = 0; i < 10; ++i) {
+      c.seq = ++seq;
+      ASSERT_EQ(writer.write(c), WriteResult::kOk);
+    }
+    ASSERT_TRUE(reader.wait(1s)) << "nothing delivered";
+    std::this_thread::sleep_for(10ms);  // within the 100 ms lifespan
+    const auto got = take_all(reader);
+    ASSERT_LE(got.size(), 1u) << "keep last 1 must hold only the newest command";
+    if (!got.empty() && got[0].seq == seq) return;
   }
-  // All ten arrive within microseconds on loopback; well inside the 100 ms lifespan.
-  std::this_thread::sleep_for(30ms);
-  const auto got = take_all(reader);
-  ASSERT_EQ(got.size(), 1u) << "keep last 1 must hold only the newest command";
-  EXPECT_EQ(got[0].seq, 10u);
+  FAIL() << "the newest command of a burst was never the one held, in 20 bursts";
 }
 
 TEST(BusQos, WaitForAcksReturnsOnceTheReaderHasEverySample) {

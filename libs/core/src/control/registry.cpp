@@ -18,9 +18,9 @@ namespace wmr::control {
 namespace {
 
 template <class Law>
-LawDescriptor describe(LawKind kind, std::string_view title) {
+LawDescriptor describe(std::string_view title) {
   return {
-      Law::kName, kind, title, &param_specs<typename Law::Params>,
+      Law::kName, Law::kKind, title, &param_specs<typename Law::Params>,
       [](const ParamMap& overrides) -> std::unique_ptr<ControlLaw> {
         return std::make_unique<Law>(params_from_map<typename Law::Params>(Law::kName, overrides));
       }};
@@ -29,19 +29,15 @@ LawDescriptor describe(LawKind kind, std::string_view title) {
 const std::vector<LawDescriptor>& table() {
   static const std::vector<LawDescriptor> laws = {
       // Trajectory tracking (Sec. 5, and point B of Sec. 3.3)
-      describe<LinearTracking>(LawKind::kTracking, "linear tracking (5.10) with gains (5.9)"),
-      describe<NonlinearTracking>(LawKind::kTracking, "nonlinear tracking (5.11)-(5.12), Samson"),
-      describe<DflTracking>(LawKind::kTracking,
-                            "dynamic feedback linearisation (5.15) with PD (5.18)"),
-      describe<IoLinearization>(LawKind::kTracking,
-                                "point-B input-output linearisation (Sec. 3.3)"),
+      describe<LinearTracking>("linear tracking (5.10) with gains (5.9)"),
+      describe<NonlinearTracking>("nonlinear tracking (5.11)-(5.12), Samson"),
+      describe<DflTracking>("dynamic feedback linearisation (5.15) with PD (5.18)"),
+      describe<IoLinearization>("point-B input-output linearisation (Sec. 3.3)"),
       // Posture stabilisation (Sec. 6)
-      describe<SmoothTimeVarying>(LawKind::kPosture, "smooth time-varying (6.1)-(6.3), Samson"),
-      describe<NonsmoothTimeVarying>(LawKind::kPosture,
-                                     "nonsmooth time-varying on the chained form (6.4)-(6.9)"),
-      describe<PolarCoordinates>(LawKind::kPosture, "polar coordinates (6.10)-(6.11), Aicardi"),
-      describe<DflPosture>(LawKind::kPosture,
-                           "dynamic feedback linearisation (5.15), (6.12)-(6.15), Theorem 6.4"),
+      describe<SmoothTimeVarying>("smooth time-varying (6.1)-(6.3), Samson"),
+      describe<NonsmoothTimeVarying>("nonsmooth time-varying on the chained form (6.4)-(6.9)"),
+      describe<PolarCoordinates>("polar coordinates (6.10)-(6.11), Aicardi"),
+      describe<DflPosture>("dynamic feedback linearisation (5.15), (6.12)-(6.15), Theorem 6.4"),
   };
   return laws;
 }

@@ -8,6 +8,13 @@
 
 namespace wmr::task {
 
+std::optional<double> elapsed_since(std::optional<std::uint64_t> previous, std::uint64_t period,
+                                    double period_s) noexcept {
+  if (!previous) return std::nullopt;
+  const std::uint64_t periods = period > *previous ? period - *previous : 1;
+  return static_cast<double>(periods) * period_s;
+}
+
 StepExecutor::StepExecutor(const control::CommandPathConfig& path, double period_s)
     : controller_(path), period_s_(period_s) {
   if (!(std::isfinite(period_s) && period_s > 0.0)) {
@@ -37,6 +44,7 @@ void StepExecutor::start(const PlanStep& step, std::uint64_t start_period, const
   trajectory_ = std::move(trajectory);
   start_ = start_period;
   n_max_ = n_max;
+  last_stepped_.reset();
   last_pose_ = pose;
 }
 
@@ -72,6 +80,8 @@ PeriodOutput StepExecutor::period(const PeriodInput& in) noexcept {
     control::LawInput law_in;
     law_in.t = out.task_t;
     law_in.dt = period_s_;
+    law_in.elapsed_s = elapsed_since(last_stepped_, in.period, period_s_);
+    last_stepped_ = in.period;
     law_in.pose = in.pose;
     law_in.velocity = in.velocity;
     law_in.reference = out.reference;

@@ -23,7 +23,7 @@ enum class LawKind : std::uint8_t { kTracking, kPosture };
 /// Outcome of one step.
 enum class LawStatus : std::uint8_t {
   kOk = 0,
-  kInvalidInput,  ///< a non-finite pose, reference, t or dt; or dt <= 0
+  kInvalidInput,  ///< a non-finite pose, reference, t, dt or elapsed_s; or dt, elapsed_s <= 0
   kNotReset,      ///< step() before reset()
   kSingular,      ///< the law met its singularity (e.g. ξ = 0 in (5.15)); command is zero
 };
@@ -33,8 +33,12 @@ std::string_view to_string(LawKind k);
 
 /// The input of one step.
 struct LawInput {
-  double t = 0.0;             ///< s since the law was reset (task time)
-  double dt = 0.0;            ///< s, control period until the next step (> 0)
+  double t = 0.0;   ///< s since the law was reset (task time)
+  double dt = 0.0;  ///< s, control period: the planned hold of this command (> 0)
+  /// s since the law's previous step, i.e. how long its previous command was really held (> 0),
+  /// several periods after lost reports; none: one dt. Laws with a state (ξ, x_d) advance it over
+  /// this time (task::elapsed_since computes it for the runner and the controller process).
+  std::optional<double> elapsed_s;
   Pose2 pose;                 ///< estimated posture (odometry), world frame
   Twist2 velocity;            ///< estimated (v, ω) from odometry; used by laws that ask for it
   ReferenceSample reference;  ///< tracking: q_d(t) and feedforward; posture: the goal posture
@@ -79,7 +83,7 @@ class ControlLaw {
   [[nodiscard]] virtual LawOutput step(const LawInput& in) noexcept = 0;
 };
 
-/// True when every number of `in` is finite and dt > 0.
+/// True when every number of `in` is finite and dt > 0 (and elapsed_s, if given, > 0).
 bool valid_input(const LawInput& in) noexcept;
 
 /// The output a law returns for input it refuses: zero command with `status`.

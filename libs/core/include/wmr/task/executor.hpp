@@ -34,6 +34,14 @@ struct PeriodOutput {
   bool ok = true;                    ///< false when it ended by a failing timeout
 };
 
+/// The time since the law's previous step, for LawInput::elapsed_s: the periods passed since
+/// `previous` times period_s, e.g. 2 T_s after one lost report (1 · T_s is T_s exactly: a run
+/// without losses gives the same numbers as a law stepped with dt alone); a period not after the
+/// previous one (a repeated estimate) counts as one. None at a task's first step (no previous).
+/// The in-process runner and the controller process both get it through StepExecutor::period().
+std::optional<double> elapsed_since(std::optional<std::uint64_t> previous, std::uint64_t period,
+                                    double period_s) noexcept;
+
 class StepExecutor {
  public:
   /// @throws std::invalid_argument if `path` is invalid or period_s <= 0.
@@ -66,6 +74,7 @@ class StepExecutor {
   std::shared_ptr<const trajectory::Trajectory> trajectory_;
   std::uint64_t start_ = 0;
   long n_max_ = 0;
+  std::optional<std::uint64_t> last_stepped_;  ///< period of the law's previous step in this step
   Pose2 last_pose_;
   control::ControllerOutput last_output_;
 };

@@ -80,13 +80,13 @@ std::optional<DflForbiddenXi0> dfl_forbidden_xi0(const DflPostureParams& p, cons
   return DflForbiddenXi0{xi0, std::log(e) / (r.fast - r.slow)};
 }
 
-DflPosture::DflPosture(const Params& params) : params_(params) {
-  params_.validate();
-}
+DflPosture::DflPosture(const Params& params)
+    : LawBase(params),
+      compensator_({DflStep::kVelocityChain, DflThreshold::kCreep, this->params().xi_min_mps,
+                    this->params().creep_horizon_s}) {}
 
-void DflPosture::reset(const LawStart& start) {
-  const auto& p = params_;
-  ready_ = false;
+void DflPosture::on_reset(const LawStart& start) {
+  const auto& p = params();
   hold_ = false;
   if (!is_finite(start.pose) || !is_finite(start.reference.pose) ||
       (start.xi0 && !std::isfinite(*start.xi0))) {
@@ -97,9 +97,8 @@ void DflPosture::reset(const LawStart& start) {
   const bool x_zero = std::abs(e.x) <= p.qstar_tol_m;
   const bool y_zero = std::abs(e.y) <= p.qstar_tol_m;
   if (x_zero && y_zero && std::abs(e.theta) <= p.qstar_tol_rad) {  // already at the goal
-    xi_ = 0.0;
+    compensator_.reset(0.0);
     hold_ = true;
-    ready_ = true;
     return;
   }
   const bool reversed = std::abs(wrap_angle(e.theta - std::numbers::pi)) <= p.qstar_tol_rad;
@@ -137,41 +136,22 @@ void DflPosture::reset(const LawStart& start) {
              "|xi0| or a via point (Sec. 6.4)");
     }
   }
-  xi_ = xi0;
-  ready_ = true;
+  compensator_.reset(xi0);
 }
 
-LawOutput DflPosture::step(const LawInput& in) noexcept {
-  if (!ready_) return refused(LawStatus::kNotReset);
-  if (!valid_input(in)) return refused(LawStatus::kInvalidInput);
-  const auto& p = params_;
+LawOutput DflPosture::on_step(const LawInput& in) noexcept {
+  const auto& p = params();
   const Pose2 e = to_frame(in.reference.pose, in.pose);
   LawOutput out;
   out.internals.error = {e.x, e.y, e.theta};
   if (hold_) return out;
-  const double c = std::cos(e.theta);
-  const double s = std::sin(e.theta);
-  const double x_dot = xi_ * c;  // (5.16)
-  const double y_dot = xi_ * s;
+  const double xi = compensator_.begin(in.elapsed_s);
+  const double x_dot = xi * std::cos(e.theta);  // (5.16)
+  const double y_dot = xi * std::sin(e.theta);
   const double u1 = -p.kp1 * e.x - p.kd1 * x_dot;  // (6.12)
   const double u2 = -p.kp2 * e.y - p.kd2 * y_dot;
-  // Exact velocity chain over the held step: ẋ += u1 dt, ẏ += u2 dt; ξ and θ follow it.
-  const double x_dot_next = x_dot + u1 * in.dt;
-  const double y_dot_next = y_dot + u2 * in.dt;
-  const double speed = std::hypot(x_dot_next, y_dot_next);
-  out.command.v = xi_;
-  out.internals.xi = xi_;
-  if (speed >= p.xi_min_mps) {
-    // Steer to the new velocity, keeping the direction of motion: no inversion (Theorem 6.4).
-    const double sign = xi_ < 0.0 ? -1.0 : 1.0;
-    const double heading = std::atan2(sign * y_dot_next, sign * x_dot_next);
-    out.command.omega = wrap_angle(heading - e.theta) / in.dt;
-    xi_ = sign * speed;
-  } else {
-    // Creeping: the heading is not steered and ξ follows its own rate (5.15), so it may pass
-    // through 0 (a backup below xi_min_mps) instead of turning the robot around.
-    xi_ += (u1 * c + u2 * s) * in.dt;
-  }
+  out.command = compensator_.command(u1, u2, e.theta, in.dt).value_or(Twist2{});
+  out.internals.xi = xi;
   return out;
 }
 

@@ -23,72 +23,60 @@ void DflTrackingParams::validate() const {
     throw_bad_param("dfl", "use_odometry_velocity", use_odometry_velocity, "0 or 1");
 }
 
-DflTracking::DflTracking(const Params& params) : params_(params) {
-  params_.validate();
-}
+DflTracking::DflTracking(const Params& params)
+    : LawBase(params),
+      compensator_({DflStep::kEuler, DflThreshold::kReset, this->params().xi_min_mps}) {}
 
-void DflTracking::reset(const LawStart& start) {
+void DflTracking::on_reset(const LawStart& start) {
   const double xi0 = start.xi0.value_or(start.reference.feedforward.v);
   if (!std::isfinite(xi0)) {
     throw std::invalid_argument("law 'dfl': xi(0) = " + format_number(xi0) +
                                 ": expected a finite value (Sec. 5.4: xi(0) = v_d(0))");
   }
-  xi_ = xi0;
-  xi_prev_ = 0.0;
-  resets_ = 0;
-  ready_ = true;
+  compensator_.reset(xi0);
 }
 
-LawOutput DflTracking::step(const LawInput& in) noexcept {
-  if (!ready_) return refused(LawStatus::kNotReset);
-  if (!valid_input(in)) return refused(LawStatus::kInvalidInput);
+LawOutput DflTracking::on_step(const LawInput& in) noexcept {
+  const Params& p = params();
   const ReferenceSample& r = in.reference;
   const double c = std::cos(in.pose.theta);
   const double s = std::sin(in.pose.theta);
-  const bool odometry = params_.use_odometry_velocity != 0.0;
+  const bool odometry = p.use_odometry_velocity != 0.0;
 
   // u of (5.18) for a given ξ: PD on the Cartesian error plus the feedforward acceleration.
   const auto pd = [&](double xi, double& u1, double& u2, double& edx, double& edy) {
     const double speed = odometry ? in.velocity.v : xi;  // ẋ = speed cos θ, ẏ = speed sin θ (5.16)
     edx = r.x_dot - speed * c;
     edy = r.y_dot - speed * s;
-    u1 = r.x_ddot + params_.kp1 * (r.pose.x - in.pose.x) + params_.kd1 * edx;
-    u2 = r.y_ddot + params_.kp2 * (r.pose.y - in.pose.y) + params_.kd2 * edy;
+    u1 = r.x_ddot + p.kp1 * (r.pose.x - in.pose.x) + p.kd1 * edx;
+    u2 = r.y_ddot + p.kp2 * (r.pose.y - in.pose.y) + p.kd2 * edy;
   };
 
   double u1 = 0.0;
   double u2 = 0.0;
   double edx = 0.0;
   double edy = 0.0;
-  // ξ reset of Sec. 5.4: below the threshold, or crossed zero within the last period.
-  const bool crossed = xi_prev_ != 0.0 && sign_of(xi_) != sign_of(xi_prev_);
-  if (std::abs(xi_) < params_.xi_min_mps || crossed) {
+  const double xi_k = compensator_.begin(in.elapsed_s);
+  if (compensator_.below_threshold()) {  // the ξ reset of Sec. 5.4
     double dir = sign_of(r.feedforward.v);
-    if (dir == 0.0) dir = sign_of(xi_prev_);
-    if (dir == 0.0) dir = sign_of(xi_);
+    if (dir == 0.0) dir = sign_of(compensator_.previous_xi());
+    if (dir == 0.0) dir = sign_of(xi_k);
     if (dir == 0.0) {
-      pd(xi_, u1, u2, edx, edy);
+      pd(xi_k, u1, u2, edx, edy);
       dir = sign_of(u1 * c + u2 * s);
     }
-    if (dir == 0.0) dir = 1.0;
-    xi_ = dir * params_.xi_min_mps;
-    ++resets_;
+    compensator_.reset_to(dir == 0.0 ? 1.0 : dir);
   }
-  const double xi = xi_;
-  if (!(std::abs(xi) > 0.0)) return refused(LawStatus::kSingular);  // unreachable: xi_min > 0
+  const double xi = compensator_.xi();
   pd(xi, u1, u2, edx, edy);
+  const auto command = compensator_.command(u1, u2, in.pose.theta, in.dt);  // (5.15)
+  if (!command) return refused(LawStatus::kSingular);
 
   LawOutput out;
-  out.command = {xi, (u2 * c - u1 * s) / xi};  // (5.15)
-  const double xi_next = xi + in.dt * (u1 * c + u2 * s);
-  if (!std::isfinite(out.command.omega) || !std::isfinite(xi_next)) {
-    return refused(LawStatus::kSingular);
-  }
+  out.command = *command;
   out.internals.error = {r.pose.x - in.pose.x, r.pose.y - in.pose.y, std::hypot(edx, edy)};
   out.internals.xi = xi;
-  out.internals.phase = resets_;
-  xi_prev_ = xi;
-  xi_ = xi_next;
+  out.internals.phase = compensator_.resets();
   return out;
 }
 

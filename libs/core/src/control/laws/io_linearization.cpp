@@ -11,18 +11,8 @@ void IoLinearizationParams::validate() const {
   if (!(k2 > 0.0)) throw_bad_param("io_linearization", "k2", k2, "k2 > 0");
 }
 
-IoLinearization::IoLinearization(const Params& params) : params_(params) {
-  params_.validate();
-}
-
-void IoLinearization::reset(const LawStart& /*start*/) {
-  ready_ = true;
-}
-
-LawOutput IoLinearization::step(const LawInput& in) noexcept {
-  if (!ready_) return refused(LawStatus::kNotReset);
-  if (!valid_input(in)) return refused(LawStatus::kInvalidInput);
-  const double b = params_.b_m;
+LawOutput IoLinearization::on_step(const LawInput& in) noexcept {
+  const double b = params().b_m;
   const Pose2& qd = in.reference.pose;
   const Twist2& ff = in.reference.feedforward;
   const double cd = std::cos(qd.theta);
@@ -32,8 +22,8 @@ LawOutput IoLinearization::step(const LawInput& in) noexcept {
   // Point B of the robot and of the reference, and the reference's point-B velocity.
   const double e1 = (qd.x + b * cd) - (in.pose.x + b * c);
   const double e2 = (qd.y + b * sd) - (in.pose.y + b * s);
-  const double u1 = ff.v * cd - b * ff.omega * sd + params_.k1 * e1;
-  const double u2 = ff.v * sd + b * ff.omega * cd + params_.k2 * e2;
+  const double u1 = ff.v * cd - b * ff.omega * sd + params().k1 * e1;
+  const double u2 = ff.v * sd + b * ff.omega * cd + params().k2 * e2;
   LawOutput out;
   out.command = {c * u1 + s * u2, (c * u2 - s * u1) / b};
   out.internals.error = {e1, e2, wrap_angle(qd.theta - in.pose.theta)};

@@ -11,22 +11,12 @@ void LinearTrackingParams::validate() const {
   if (!(b > 0.0)) throw_bad_param("linear", "b", b, "b > 0 (5.9)");
 }
 
-LinearTracking::LinearTracking(const Params& params) : params_(params) {
-  params_.validate();
-}
-
-void LinearTracking::reset(const LawStart& /*start*/) {
-  ready_ = true;
-}
-
-LawOutput LinearTracking::step(const LawInput& in) noexcept {
-  if (!ready_) return refused(LawStatus::kNotReset);
-  if (!valid_input(in)) return refused(LawStatus::kInvalidInput);
+LawOutput LinearTracking::on_step(const LawInput& in) noexcept {
   const Twist2& ff = in.reference.feedforward;
   const double vd = ff.v;
   // Gain scheduling (5.9): a = √(ω_d² + b v_d²), k1 = k3 = 2ζa, k2 = b |v_d|.
-  const double k13 = 2.0 * params_.zeta * std::sqrt(ff.omega * ff.omega + params_.b * vd * vd);
-  const double k2 = params_.b * std::abs(vd);
+  const double k13 = 2.0 * params().zeta * std::sqrt(ff.omega * ff.omega + params().b * vd * vd);
+  const double k2 = params().b * std::abs(vd);
   const double sign_vd = vd > 0.0 ? 1.0 : (vd < 0.0 ? -1.0 : 0.0);
   LawOutput out;
   const auto e = tracking_error(in.pose, in.reference.pose);

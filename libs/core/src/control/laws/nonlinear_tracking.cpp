@@ -19,22 +19,12 @@ Twist2 nonlinear_tracking_command(const std::array<double, 3>& e, const Twist2& 
           feedforward.omega + k2bar * vd * sinc(e[2]) * e[1] + k3 * e[2]};
 }
 
-NonlinearTracking::NonlinearTracking(const Params& params) : params_(params) {
-  params_.validate();
-}
-
-void NonlinearTracking::reset(const LawStart& /*start*/) {
-  ready_ = true;
-}
-
-LawOutput NonlinearTracking::step(const LawInput& in) noexcept {
-  if (!ready_) return refused(LawStatus::kNotReset);
-  if (!valid_input(in)) return refused(LawStatus::kInvalidInput);
+LawOutput NonlinearTracking::on_step(const LawInput& in) noexcept {
   const Twist2& ff = in.reference.feedforward;
-  const double k = 2.0 * params_.zeta * std::sqrt(ff.omega * ff.omega + params_.b * ff.v * ff.v);
+  const double k = 2.0 * params().zeta * std::sqrt(ff.omega * ff.omega + params().b * ff.v * ff.v);
   LawOutput out;
   out.internals.error = tracking_error(in.pose, in.reference.pose);
-  out.command = nonlinear_tracking_command(out.internals.error, ff, k, params_.b, k);
+  out.command = nonlinear_tracking_command(out.internals.error, ff, k, params().b, k);
   return out;
 }
 

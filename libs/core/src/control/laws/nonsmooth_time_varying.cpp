@@ -25,20 +25,13 @@ double nonsmooth_sampled_gain(const kinematics::ChainedState& z_h,
   return -beta * (z_h[0] + sgn * gamma);
 }
 
-NonsmoothTimeVarying::NonsmoothTimeVarying(const Params& params) : params_(params) {
-  params_.validate();
-}
-
-void NonsmoothTimeVarying::reset(const LawStart& /*start*/) {
+void NonsmoothTimeVarying::on_reset(const LawStart& /*start*/) {
   h_ = -1.0;
   k_ = 0.0;
-  ready_ = true;
 }
 
-LawOutput NonsmoothTimeVarying::step(const LawInput& in) noexcept {
-  if (!ready_) return refused(LawStatus::kNotReset);
-  if (!valid_input(in)) return refused(LawStatus::kInvalidInput);
-  const auto& p = params_;
+LawOutput NonsmoothTimeVarying::on_step(const LawInput& in) noexcept {
+  const auto& p = params();
   const kinematics::ChainedState z = kinematics::to_chained(to_frame(in.reference.pose, in.pose));
   const double h = std::max(0.0, std::floor(in.t / p.period_s + 1e-9));
   if (h != h_) {  // first step of a sampling interval: z(t_h)

@@ -20,25 +20,15 @@ void PolarCoordinatesParams::validate() const {
   }
 }
 
-namespace {
-PolarCoordinatesParams validated(const PolarCoordinatesParams& p) {
-  p.validate();
-  return p;
-}
-}  // namespace
-
 PolarCoordinates::PolarCoordinates(const Params& params)
-    : params_(validated(params)), polar_(params_.rho_min_m) {}
+    : LawBase(params), polar_(this->params().rho_min_m) {}
 
-void PolarCoordinates::reset(const LawStart& /*start*/) {
+void PolarCoordinates::on_reset(const LawStart& /*start*/) {
   polar_.reset();
-  ready_ = true;
 }
 
-LawOutput PolarCoordinates::step(const LawInput& in) noexcept {
-  if (!ready_) return refused(LawStatus::kNotReset);
-  if (!valid_input(in)) return refused(LawStatus::kInvalidInput);
-  const auto& p = params_;
+LawOutput PolarCoordinates::on_step(const LawInput& in) noexcept {
+  const auto& p = params();
   const kinematics::PolarState s = polar_.update(to_frame(in.reference.pose, in.pose));
   LawOutput out;
   if (polar_.retained()) {

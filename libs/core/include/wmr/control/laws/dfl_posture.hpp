@@ -27,21 +27,25 @@
 ///   of s² + kd1 s + kp1, the slow mode of x(t) has the wrong sign, x changes sign, and the robot
 ///   reaches the goal with θ = π (Q* is the limit x(0) → 0 of this). reset() refuses such a ξ(0)
 ///   too, unless refuse_wrong_approach = 0 (the paper's A2 only); a test shows the θ = π arrival.
-/// - Discretisation: step() holds v = ξ_k over dt and advances the velocity chain exactly,
-///   (ẋ, ẏ)_{k+1} = (ẋ, ẏ)_k + (u1, u2) dt: ξ_{k+1} = ±‖(ẋ, ẏ)_{k+1}‖ with the sign of ξ_k, and ω
-///   is the heading change to that velocity over dt. To first order in dt this is (5.15)
+/// - Discretisation: the compensator (wmr/control/dfl_compensator.hpp) with
+///   DflStep::kVelocityChain. step() holds v = ξ_k over dt and advances the velocity chain
+///   exactly, (ẋ, ẏ)_{k+1} = (ẋ, ẏ)_k + (u1, u2) h over the time h that really elapsed (one dt, or
+///   LawInput::elapsed_s after lost reports): ξ_{k+1} = ±‖(ẋ, ẏ)_{k+1}‖ with the sign of ξ_k, and
+///   ω is the heading change to that velocity over dt. To first order in dt this is (5.15)
 ///   (tested); it has no division by ξ and keeps the direction of motion, as the theorem proves
 ///   for the continuous loop. Euler on (5.15) with 50 ms steps was seen in simulation to invert
 ///   the motion twice from (0.5, 0.3, −2.5) and to ask up to twice the ω. kSingular is therefore
 ///   never returned.
-/// - ξ → 0 at the goal, where ω = (u2 cos θ − u1 sin θ)/ξ is 0/0 (the theorem: ω → 0). Below
-///   xi_min_mps (default 1 mm/s, under SuperMARIO's v_m ≈ 7.8 mm/s) the robot creeps: ω = 0 and
-///   ξ follows ξ̇ = u1 cos θ + u2 sin θ, so a residual error behind the robot (an overshoot from
-///   actuator lag) is taken out by a sub-mm/s backup instead of a turn on the spot by up to π
-///   (seen with the supermario profile: the robot turned to θ = −π/2 and stayed there). With the
-///   robot at rest near θ = 0, ξ settles at −kp1 x / kd1, so the law steers again only for
-///   |x| > kd1 xi_min / kp1 = 1.5 mm or |y| > xi_min / (kp2 dt) = 1.7 mm (dt = 50 ms): both
-///   inside the terminal bounds.
+/// - ξ → 0 at the goal, where ω = (u2 cos θ − u1 sin θ)/ξ is 0/0 (the theorem: ω → 0):
+///   DflThreshold::kCreep. When the chain's velocity creep_horizon_s (τ, default 50 ms) ahead,
+///   ‖(ẋ, ẏ) + u τ‖, is below xi_min_mps (default 1 mm/s, under SuperMARIO's v_m ≈ 7.8 mm/s) the
+///   robot creeps: ω = 0 and ξ follows ξ̇ = u1 cos θ + u2 sin θ, so a residual error behind the
+///   robot (an overshoot from actuator lag) is taken out by a sub-mm/s backup instead of a turn on
+///   the spot by up to π (seen with the supermario profile: the robot turned to θ = −π/2 and
+///   stayed there). With the robot at rest near θ = 0, ξ settles at −kp1 x / kd1, so the law
+///   steers again only for |x| > kd1 xi_min / kp1 = 1.5 mm or |y| > xi_min / (kp2 τ) = 1.7 mm:
+///   both inside the terminal bounds at any period, since τ is not the period (a test at 10 ms;
+///   looking one period ahead instead left |y| < 8.3 mm uncorrected at 10 ms).
 /// - The proof orders the roots λ11 < λ12 < λ21 < λ22 < 0 (x roots first); (6.14) and the
 ///   paper's gains (x: −2, −1; y: −4, −3) make the y roots the faster ones, as the proof's
 ///   "y approaches zero faster than x" needs. (6.14) is read that way; the printed order is not
@@ -56,7 +60,8 @@
 #include <optional>
 #include <string_view>
 
-#include "wmr/control/control_law.hpp"
+#include "wmr/control/dfl_compensator.hpp"
+#include "wmr/control/law_base.hpp"
 #include "wmr/control/params.hpp"
 
 namespace wmr::control {
@@ -71,9 +76,10 @@ struct DflPostureParams {
   double qstar_tol_rad = 1e-3;         ///< rad, > 0: angular tolerance of the Q* conditions
   double xi0_tol_mps = 1e-3;           ///< m/s, > 0: ξ(0) this close to (6.15) is refused
   double xi_min_mps = 1e-3;            ///< m/s, > 0: below it the robot creeps, ω = 0
+  double creep_horizon_s = 0.05;       ///< s, > 0: look-ahead of the creep test
   double refuse_wrong_approach = 1.0;  ///< 1: refuse a ξ(0) that reaches the goal with θ = π
 
-  static constexpr std::array<Field<DflPostureParams>, 10> fields() {
+  static constexpr std::array<Field<DflPostureParams>, 11> fields() {
     return {{{"kp1", &DflPostureParams::kp1, "1/s^2", "P gain on x (6.12)"},
              {"kd1", &DflPostureParams::kd1, "1/s", "D gain on x (6.12)"},
              {"kp2", &DflPostureParams::kp2, "1/s^2", "P gain on y (6.12)"},
@@ -88,11 +94,14 @@ struct DflPostureParams {
               "xi(0) within this of the forbidden value (6.15) is refused"},
              {"xi_min_mps", &DflPostureParams::xi_min_mps, "m/s",
               "below this |xi| the heading is not steered (omega = 0) and xi follows (5.15)"},
+             {"creep_horizon_s", &DflPostureParams::creep_horizon_s, "s",
+              "the creep test looks this far ahead: |y| >= xi_min / (kp2 creep_horizon_s) is "
+              "corrected at any period"},
              {"refuse_wrong_approach", &DflPostureParams::refuse_wrong_approach, "0/1",
               "1: refuse an xi(0) with which x changes sign and theta -> pi"}}};
   }
   /// @throws std::invalid_argument unless the gains are > 0 and satisfy (6.13)–(6.14), the
-  ///         tolerances and xi0_mps are > 0 and refuse_wrong_approach is 0 or 1.
+  ///         tolerances, xi0_mps and creep_horizon_s are > 0 and refuse_wrong_approach is 0 or 1.
   void validate() const;
 };
 
@@ -112,33 +121,28 @@ struct DflForbiddenXi0 {
 };
 std::optional<DflForbiddenXi0> dfl_forbidden_xi0(const DflPostureParams& params, const Pose2& e0);
 
-class DflPosture final : public ControlLaw {
+class DflPosture final : public LawBase<DflPosture, DflPostureParams> {
  public:
   static constexpr std::string_view kName = "dfl_posture";
-  using Params = DflPostureParams;
+  static constexpr LawKind kKind = LawKind::kPosture;
 
   /// @throws std::invalid_argument if `params` is invalid.
   explicit DflPosture(const Params& params = {});
 
-  [[nodiscard]] std::string_view name() const override { return kName; }
-  [[nodiscard]] LawKind kind() const override { return LawKind::kPosture; }
+  /// ξ (m/s) for the next step, if it comes one dt after the last.
+  [[nodiscard]] double xi_mps() const { return compensator_.next_xi(); }
+
+ private:
   /// Sets ξ(0) from start.xi0 or the rule A2.
   /// @throws std::invalid_argument (naming the values and the rule) for a non-finite start, a
   ///         start in Q* (use a via point, Sec. 6.4), a ξ(0) of the wrong sign for the region
   ///         (A2), the forbidden ξ(0) (6.15), or, with refuse_wrong_approach, a ξ(0) that would
   ///         reach the goal with θ = π.
-  void reset(const LawStart& start) override;
-  [[nodiscard]] LawOutput step(const LawInput& in) noexcept override;
+  void on_reset(const LawStart& start) override;
+  LawOutput on_step(const LawInput& in) noexcept override;
 
-  [[nodiscard]] const Params& params() const { return params_; }
-  /// ξ (m/s) for the next step.
-  [[nodiscard]] double xi_mps() const { return xi_; }
-
- private:
-  Params params_;
-  double xi_ = 0.0;
+  DflCompensator compensator_;
   bool hold_ = false;  ///< started at the goal: zero command
-  bool ready_ = false;
 };
 
 }  // namespace wmr::control

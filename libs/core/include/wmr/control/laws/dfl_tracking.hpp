@@ -14,7 +14,9 @@
 /// (x_d, y_d) with linear transients, for kp, kd > 0 and a persistent trajectory (v_d never 0).
 /// ξ(0) = v_d(0) gives pure feedforward from a matched start (first remark of Sec. 5.4).
 ///
-/// Discrete time: step k outputs v = ξ_k, then integrates ξ_{k+1} = ξ_k + dt·ξ̇_k (explicit Euler).
+/// Discrete time: the compensator (wmr/control/dfl_compensator.hpp) with DflStep::kEuler and
+/// DflThreshold::kReset: step k outputs v = ξ_k, and ξ_{k+1} = ξ_k + h·ξ̇_k over the time h that
+/// really elapsed until step k+1 (one dt, or LawInput::elapsed_s after lost reports).
 /// Singularity ξ = 0: the ξ reset of Sec. 5.4. Before ξ_k is used, if |ξ_k| < xi_min or ξ changed
 /// sign since the previous step (it crossed 0 inside the period), ξ_k is set to ±xi_min, with the
 /// sign of v_d; if v_d = 0, the sign of the previous ξ; at the very first step with ξ = 0 and
@@ -27,7 +29,8 @@
 #include <array>
 #include <string_view>
 
-#include "wmr/control/control_law.hpp"
+#include "wmr/control/dfl_compensator.hpp"
+#include "wmr/control/law_base.hpp"
 #include "wmr/control/params.hpp"
 
 namespace wmr::control {
@@ -55,30 +58,22 @@ struct DflTrackingParams {
   void validate() const;
 };
 
-class DflTracking final : public ControlLaw {
+class DflTracking final : public LawBase<DflTracking, DflTrackingParams> {
  public:
   static constexpr std::string_view kName = "dfl";
-  using Params = DflTrackingParams;
+  static constexpr LawKind kKind = LawKind::kTracking;
 
   /// @throws std::invalid_argument if `params` is invalid.
   explicit DflTracking(const Params& params = {});
 
-  [[nodiscard]] std::string_view name() const override { return kName; }
-  [[nodiscard]] LawKind kind() const override { return LawKind::kTracking; }
+ private:
   /// ξ(0) = start.xi0 if given, else v_d(0) (Sec. 5.4). A |ξ(0)| below xi_min is reset at the
   /// first step.
   /// @throws std::invalid_argument if ξ(0) is not finite.
-  void reset(const LawStart& start) override;
-  [[nodiscard]] LawOutput step(const LawInput& in) noexcept override;
+  void on_reset(const LawStart& start) override;
+  LawOutput on_step(const LawInput& in) noexcept override;
 
-  [[nodiscard]] const Params& params() const { return params_; }
-
- private:
-  Params params_;
-  bool ready_ = false;
-  double xi_ = 0.0;       ///< ξ_k, m/s, the compensator state used by the next step
-  double xi_prev_ = 0.0;  ///< ξ used by the previous step (0 before the first step)
-  std::uint32_t resets_ = 0;
+  DflCompensator compensator_;
 };
 
 }  // namespace wmr::control

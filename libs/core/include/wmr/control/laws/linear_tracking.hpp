@@ -16,7 +16,7 @@
 #include <array>
 #include <string_view>
 
-#include "wmr/control/control_law.hpp"
+#include "wmr/control/law_base.hpp"
 #include "wmr/control/params.hpp"
 
 namespace wmr::control {
@@ -33,24 +33,14 @@ struct LinearTrackingParams {
   void validate() const;
 };
 
-class LinearTracking final : public ControlLaw {
+class LinearTracking final : public LawBase<LinearTracking, LinearTrackingParams> {
  public:
   static constexpr std::string_view kName = "linear";
-  using Params = LinearTrackingParams;
-
-  /// @throws std::invalid_argument if `params` is invalid.
-  explicit LinearTracking(const Params& params = {});
-
-  [[nodiscard]] std::string_view name() const override { return kName; }
-  [[nodiscard]] LawKind kind() const override { return LawKind::kTracking; }
-  void reset(const LawStart& start) override;
-  [[nodiscard]] LawOutput step(const LawInput& in) noexcept override;
-
-  [[nodiscard]] const Params& params() const { return params_; }
+  static constexpr LawKind kKind = LawKind::kTracking;
+  using LawBase::LawBase;
 
  private:
-  Params params_;
-  bool ready_ = false;
+  LawOutput on_step(const LawInput& in) noexcept override;
 };
 
 }  // namespace wmr::control

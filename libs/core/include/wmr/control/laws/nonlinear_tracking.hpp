@@ -12,7 +12,7 @@
 #include <array>
 #include <string_view>
 
-#include "wmr/control/control_law.hpp"
+#include "wmr/control/law_base.hpp"
 #include "wmr/control/params.hpp"
 
 namespace wmr::control {
@@ -33,24 +33,14 @@ struct NonlinearTrackingParams {
 Twist2 nonlinear_tracking_command(const std::array<double, 3>& e, const Twist2& feedforward,
                                   double k1, double k2bar, double k3);
 
-class NonlinearTracking final : public ControlLaw {
+class NonlinearTracking final : public LawBase<NonlinearTracking, NonlinearTrackingParams> {
  public:
   static constexpr std::string_view kName = "nonlinear";
-  using Params = NonlinearTrackingParams;
-
-  /// @throws std::invalid_argument if `params` is invalid.
-  explicit NonlinearTracking(const Params& params = {});
-
-  [[nodiscard]] std::string_view name() const override { return kName; }
-  [[nodiscard]] LawKind kind() const override { return LawKind::kTracking; }
-  void reset(const LawStart& start) override;
-  [[nodiscard]] LawOutput step(const LawInput& in) noexcept override;
-
-  [[nodiscard]] const Params& params() const { return params_; }
+  static constexpr LawKind kKind = LawKind::kTracking;
+  using LawBase::LawBase;
 
  private:
-  Params params_;
-  bool ready_ = false;
+  LawOutput on_step(const LawInput& in) noexcept override;
 };
 
 }  // namespace wmr::control

@@ -31,7 +31,7 @@
 #include <array>
 #include <string_view>
 
-#include "wmr/control/control_law.hpp"
+#include "wmr/control/law_base.hpp"
 #include "wmr/control/params.hpp"
 #include "wmr/kinematics/chained_form.hpp"
 
@@ -61,29 +61,22 @@ struct NonsmoothTimeVaryingParams {
 double nonsmooth_sampled_gain(const kinematics::ChainedState& z_h,
                               const NonsmoothTimeVaryingParams& p);
 
-class NonsmoothTimeVarying final : public ControlLaw {
+class NonsmoothTimeVarying final
+    : public LawBase<NonsmoothTimeVarying, NonsmoothTimeVaryingParams> {
  public:
   static constexpr std::string_view kName = "nonsmooth_tv";
-  using Params = NonsmoothTimeVaryingParams;
-
-  /// @throws std::invalid_argument if `params` is invalid.
-  explicit NonsmoothTimeVarying(const Params& params = {});
-
-  [[nodiscard]] std::string_view name() const override { return kName; }
-  [[nodiscard]] LawKind kind() const override { return LawKind::kPosture; }
-  /// Forgets the sampled state: the first step samples z.
-  void reset(const LawStart& start) override;
-  [[nodiscard]] LawOutput step(const LawInput& in) noexcept override;
-
-  [[nodiscard]] const Params& params() const { return params_; }
+  static constexpr LawKind kKind = LawKind::kPosture;
+  using LawBase::LawBase;
   /// k(z(t_h)) of the current interval (rad/s).
   [[nodiscard]] double sampled_gain() const { return k_; }
 
  private:
-  Params params_;
+  /// Forgets the sampled state: the first step samples z.
+  void on_reset(const LawStart& start) override;
+  LawOutput on_step(const LawInput& in) noexcept override;
+
   double h_ = -1.0;  ///< current sampling interval; −1: none sampled since reset
   double k_ = 0.0;
-  bool ready_ = false;
 };
 
 }  // namespace wmr::control

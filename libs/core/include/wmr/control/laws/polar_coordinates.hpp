@@ -28,7 +28,7 @@
 #include <array>
 #include <string_view>
 
-#include "wmr/control/control_law.hpp"
+#include "wmr/control/law_base.hpp"
 #include "wmr/control/params.hpp"
 #include "wmr/kinematics/polar.hpp"
 
@@ -52,26 +52,20 @@ struct PolarCoordinatesParams {
   void validate() const;
 };
 
-class PolarCoordinates final : public ControlLaw {
+class PolarCoordinates final : public LawBase<PolarCoordinates, PolarCoordinatesParams> {
  public:
   static constexpr std::string_view kName = "polar";
-  using Params = PolarCoordinatesParams;
-
+  static constexpr LawKind kKind = LawKind::kPosture;
+  using LawBase::LawBase;
   /// @throws std::invalid_argument if `params` is invalid.
   explicit PolarCoordinates(const Params& params = {});
 
-  [[nodiscard]] std::string_view name() const override { return kName; }
-  [[nodiscard]] LawKind kind() const override { return LawKind::kPosture; }
-  /// Forgets the retained bearing.
-  void reset(const LawStart& start) override;
-  [[nodiscard]] LawOutput step(const LawInput& in) noexcept override;
-
-  [[nodiscard]] const Params& params() const { return params_; }
-
  private:
-  Params params_;
+  /// Forgets the retained bearing.
+  void on_reset(const LawStart& start) override;
+  LawOutput on_step(const LawInput& in) noexcept override;
+
   kinematics::RetainedPolar polar_;
-  bool ready_ = false;
 };
 
 }  // namespace wmr::control

@@ -19,9 +19,11 @@
 /// Decisions:
 /// - g is evaluated as tanh(k5 e2 / 2) sin t, the same function without the overflow of exp.
 ///   Its amplitude is 1 m/s and its frequency 1 rad/s (t in s), as written in the paper.
-/// - x_d is integrated inside step() by x_d += v_d dt with the v_d just used as feedforward:
-///   the reference vehicle moves exactly as the robot does under the held command, so e = 0 stays
-///   e = 0 (stable for k4 dt < 2; 0.05 at the paper's T_s = 50 ms). t is the task time in.t.
+/// - x_d is integrated inside step() by x_d += v_d h with the v_d the previous step used as
+///   feedforward and h the time that really elapsed since (one dt, or LawInput::elapsed_s after
+///   lost reports): the reference vehicle moves exactly as the robot does under the held command,
+///   so e = 0 stays e = 0 (stable for k4 h < 2; 0.05 at the paper's T_s = 50 ms). t is the task
+///   time in.t.
 /// Internals: error = (e1, e2, e3) of (5.5) as for the nonlinear law; xi = 0 (there is no ξ of
 /// (5.15); x_d is in m, not m/s, and is recovered from telemetry as x_d = x + e1 cos θ − e2 sin θ
 /// in the goal frame, or read with x_d()); phase = 0.
@@ -29,7 +31,7 @@
 #include <array>
 #include <string_view>
 
-#include "wmr/control/control_law.hpp"
+#include "wmr/control/law_base.hpp"
 #include "wmr/control/params.hpp"
 
 namespace wmr::control {
@@ -56,28 +58,22 @@ struct SmoothTimeVaryingParams {
 /// The heating function (6.3), g = tanh(k5 e2 / 2) sin t, in m/s; finite for every finite input.
 double heating_function(double e2, double t, double k5);
 
-class SmoothTimeVarying final : public ControlLaw {
+class SmoothTimeVarying final : public LawBase<SmoothTimeVarying, SmoothTimeVaryingParams> {
  public:
   static constexpr std::string_view kName = "smooth_tv";
-  using Params = SmoothTimeVaryingParams;
-
-  /// @throws std::invalid_argument if `params` is invalid.
-  explicit SmoothTimeVarying(const Params& params = {});
-
-  [[nodiscard]] std::string_view name() const override { return kName; }
-  [[nodiscard]] LawKind kind() const override { return LawKind::kPosture; }
-  /// Sets x_d(0) = 0.
-  void reset(const LawStart& start) override;
-  [[nodiscard]] LawOutput step(const LawInput& in) noexcept override;
-
-  [[nodiscard]] const Params& params() const { return params_; }
+  static constexpr LawKind kKind = LawKind::kPosture;
+  using LawBase::LawBase;
   /// The reference vehicle's position x_d (m, goal frame) for the next step.
-  [[nodiscard]] double x_d() const { return x_d_; }
+  [[nodiscard]] double x_d() const { return x_d_ + dt_ * v_d_; }
 
  private:
-  Params params_;
-  double x_d_ = 0.0;
-  bool ready_ = false;
+  /// Sets x_d(0) = 0.
+  void on_reset(const LawStart& start) override;
+  LawOutput on_step(const LawInput& in) noexcept override;
+
+  double x_d_ = 0.0;  ///< x_d at the last step, m
+  double v_d_ = 0.0;  ///< v_d of the last step, m/s: x_d advances by v_d over the elapsed time
+  double dt_ = 0.0;   ///< planned hold of the last step, s
 };
 
 }  // namespace wmr::control

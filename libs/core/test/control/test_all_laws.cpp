@@ -158,5 +158,43 @@ TEST(Registry, UnknownLawNamesTheAvailableOnes) {
   }
 }
 
+TEST_P(EveryLaw, AfterLostReportsTheStateAdvancesOverTheTimeThatElapsed) {
+  // Step k, two reports lost, step k + 3: the law must see the previous command held 3 periods,
+  // exactly as if that step had planned a hold of 3 periods (ξ, x_d advance over 150 ms).
+  LawInput first = input();
+  first.t = 1.0;  // sin t != 0: the smooth law's x_d moves
+  LawInput later = first;
+  later.t = first.t + 3.0 * first.dt;
+  later.pose.x += 0.01;
+  auto lost = make_law(GetParam());
+  lost->reset(start(first));
+  (void)lost->step(first);
+  LawInput told = later;
+  told.elapsed_s = 3.0 * first.dt;
+  const LawOutput a = lost->step(told);
+  auto planned = make_law(GetParam());
+  planned->reset(start(first));
+  LawInput long_hold = first;
+  long_hold.dt = 3.0 * first.dt;
+  (void)planned->step(long_hold);
+  const LawOutput b = planned->step(later);
+  ASSERT_EQ(a.status, LawStatus::kOk);
+  EXPECT_EQ(a.command, b.command);
+  EXPECT_EQ(a.internals.xi, b.internals.xi);
+  EXPECT_EQ(a.internals.error, b.internals.error);
+}
+
+TEST_P(EveryLaw, ElapsedTimeNotAboveZeroOrNotFiniteIsInvalidInput) {
+  for (const double bad : {0.0, -0.05, std::numeric_limits<double>::quiet_NaN(),
+                           std::numeric_limits<double>::infinity()}) {
+    LawInput in = input();
+    law_->reset(start(in));
+    in.elapsed_s = bad;
+    const LawOutput out = law_->step(in);
+    EXPECT_EQ(out.status, LawStatus::kInvalidInput) << bad;
+    EXPECT_EQ(out.command, Twist2{}) << bad;
+  }
+}
+
 }  // namespace
 }  // namespace wmr::control

@@ -2,8 +2,12 @@
 // robot-side watchdog.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <optional>
+#include <utility>
 
+#include "wmr/control/registry.hpp"
 #include "wmr/sim/runner.hpp"
 
 namespace wmr::sim {
@@ -225,6 +229,61 @@ TEST(RunnerSupermario, OdometryErrorStaysSmallWithoutNonidealities) {
   // from measurement to the boards, past the period's last 5 ms inner step).
   EXPECT_EQ(r.guard.accepted, r.trace.size());
   EXPECT_EQ(r.guard.stale + r.guard.out_of_sequence + r.guard.non_finite, 0u);
+}
+
+TEST(Runner, AfterLostReportsTheLawIsSteppedWithTheTimeThatElapsed) {
+  // Radio loss on the uplink: some periods have no report, no step. Replaying each law on what it
+  // was given, with elapsed_s = periods since its previous step x T_s, gives its outputs bit for
+  // bit; replaying with one period each time (the old dt) does not.
+  for (const auto& [scenario, law_name] :
+       {std::pair{"eight_offset", "dfl"}, std::pair{"forward_parking", "smooth_tv"},
+        std::pair{"forward_parking", "dfl_posture"}}) {
+    RunConfig c = make_run_config("ideal");
+    link::RadioLinkConfig radio;
+    radio.bit_rate_bps = 1e6;
+    radio.loss = link::LossModel::kIid;
+    radio.p_loss = 0.3;
+    radio.seed = 5;
+    c.uplink = radio;
+    const auto plan = make_plan(scenario, law_name);
+    const auto r = run(plan, c);
+    ASSERT_EQ(plan.steps.size(), 1u);
+    const control::TaskSpec& task = plan.steps[0].task;
+    for (const bool with_elapsed : {true, false}) {
+      auto law = control::make_law(task.law, task.params);
+      law->reset({plan.initial_pose, r.trace.front().reference, task.xi0});
+      std::optional<std::uint64_t> previous;
+      int gaps = 0;
+      int same = 0;
+      int stepped = 0;
+      for (const TraceRow& row : r.trace) {
+        if (!row.measured) continue;
+        const auto k = static_cast<std::uint64_t>(std::llround(row.t / c.period_s));
+        control::LawInput in;
+        in.t = row.task_t;
+        in.dt = c.period_s;
+        if (with_elapsed && previous)
+          in.elapsed_s = static_cast<double>(k - *previous) * c.period_s;
+        if (previous && k > *previous + 1) ++gaps;
+        previous = k;
+        in.pose = row.estimate;
+        in.reference = row.reference;
+        const control::LawOutput out = law->step(in);
+        ++stepped;
+        if (same_bits(out.command.v, row.law.command.v) &&
+            same_bits(out.command.omega, row.law.command.omega) &&
+            same_bits(out.internals.xi, row.law.internals.xi)) {
+          ++same;
+        }
+      }
+      EXPECT_GT(gaps, 50) << scenario << " " << law_name << ": the radio lost reports";
+      if (with_elapsed) {
+        EXPECT_EQ(same, stepped) << scenario << " " << law_name;
+      } else {
+        EXPECT_LT(same, stepped) << scenario << " " << law_name << ": dt alone is not enough";
+      }
+    }
+  }
 }
 
 }  // namespace

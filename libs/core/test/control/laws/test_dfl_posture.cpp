@@ -334,3 +334,49 @@ TEST(DflPosture, GainsBreakingTheorem64AreRefusedByName) {
 
 }  // namespace
 }  // namespace wmr::control
+
+namespace wmr::control {
+namespace {
+
+/// ω of the first step after a sideways push of `push_m` at t = 10 s (converged from (−1, −1, 0)
+/// by then: the robot at rest at the goal, θ ≈ 0, ξ ≈ 0), on the ideal loop with period dt.
+double omega_after_sideways_push(double push_m, double dt) {
+  DflPosture law;
+  Pose2 q{-1.0, -1.0, 0.0};
+  law.reset({q, origin(0.0), std::nullopt});
+  const long push_at = std::lround(10.0 / dt);
+  for (long k = 0;; ++k) {
+    if (k == push_at) q.y += push_m;
+    LawInput in;
+    in.t = static_cast<double>(k) * dt;
+    in.dt = dt;
+    in.pose = q;
+    in.reference = origin(in.t);
+    const LawOutput out = law.step(in);
+    if (k == push_at) return out.command.omega;
+    q = kinematics::integrate_exact(q, out.command, dt);
+  }
+}
+
+TEST(DflPosture, TheCreepZoneIsInsideTheTerminalBoundsAtAnyPeriod) {
+  // At rest the law steers for |y| >= xi_min / (kp2 tau) = 1.7 mm: a y error outside the
+  // terminal bound (2 mm) is never left in the creep zone (omega = 0). Looking one period ahead
+  // instead of tau, the zone reached 8.3 mm at 10 ms.
+  for (const double dt : {0.05, 0.01}) {
+    EXPECT_NE(omega_after_sideways_push(2.5e-3, dt), 0.0) << "dt = " << dt << ": steers";
+    EXPECT_EQ(omega_after_sideways_push(1e-3, dt), 0.0) << "dt = " << dt << ": creeps";
+  }
+}
+
+TEST(DflPosture, ACreepHorizonNotAboveZeroIsRefusedByName) {
+  for (const double tau : {0.0, -0.05}) {
+    DflPostureParams p;
+    p.creep_horizon_s = tau;
+    const std::string msg = message_of([&] { p.validate(); });
+    expect_contains(msg, "law 'dfl_posture': parameter 'creep_horizon_s' = ");
+    expect_contains(msg, "expected creep_horizon_s > 0");
+  }
+}
+
+}  // namespace
+}  // namespace wmr::control

@@ -54,29 +54,22 @@ std::optional<Twist2> DflCompensator::command(double u1, double u2, double theta
   const double tau = config_.creep_horizon_s;
   const bool creep = config_.threshold == DflThreshold::kCreep &&
                      !(std::hypot(x_dot + u1 * tau, y_dot + u2 * tau) >= config_.xi_min_mps);
-  Twist2 cmd{xi_, 0.0};
-  Advance advance = Advance::kRate;
-  const double rate = u1 * c + u2 * s;  // ξ̇ of (5.15)
-  const double sign = xi_ < 0.0 ? -1.0 : 1.0;
-  if (creep) {
-    // The heading is not steered; ξ follows its own rate and may pass through 0 (a backup
-    // below xi_min instead of a turn on the spot).
-  } else if (config_.step == DflStep::kEuler) {
+  Twist2 cmd{xi_, 0.0};  // creeping: ω = 0, ξ follows ξ̇ and may pass through 0
+  advance_ = Advance::kRate;
+  sign_ = xi_ < 0.0 ? -1.0 : 1.0;
+  if (!creep && config_.step == DflStep::kEuler) {
     cmd.omega = (u2 * c - u1 * s) / xi_;  // (5.15)
-  } else {
-    // Steer to the velocity the chain reaches over dt, keeping the direction of motion.
-    const double heading = std::atan2(sign * (y_dot + u2 * dt), sign * (x_dot + u1 * dt));
+  } else if (!creep) {  // steer to the velocity of the chain after dt, keeping the direction
+    const double heading = std::atan2(sign_ * (y_dot + u2 * dt), sign_ * (x_dot + u1 * dt));
     cmd.omega = wrap_angle(heading - theta) / dt;
-    advance = Advance::kChain;
+    advance_ = Advance::kChain;
   }
-  advance_ = advance;
   dt_ = dt;
-  rate_ = rate;
+  rate_ = u1 * c + u2 * s;  // ξ̇ of (5.15)
   x_dot_ = x_dot;
   y_dot_ = y_dot;
   u1_ = u1;
   u2_ = u2;
-  sign_ = sign;
   if (!std::isfinite(cmd.omega) || !std::isfinite(next_xi())) {
     advance_ = Advance::kNone;  // ξ stays ξ_k
     return std::nullopt;

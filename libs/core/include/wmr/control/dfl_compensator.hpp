@@ -1,27 +1,16 @@
 #pragma once
-/// @file The dynamic compensator (5.15) of dynamic feedback linearisation, Sec. 5.4, as both DFL
-/// laws use it (`dfl` tracking, `dfl_posture`): the state ξ, the map from the Cartesian
-/// accelerations (u1, u2) of (5.17) to (v, ω), the advance of ξ over the time that really
-/// elapsed, and what happens near the singularity ξ = 0. The laws only compute u (their PD).
+/// @file The dynamic compensator (5.15) of Sec. 5.4, shared by `dfl` and `dfl_posture`, which
+/// only compute u (their PD):  v = ξ,  ω = (u2 cos θ − u1 sin θ) / ξ,  ξ̇ = u1 cos θ + u2 sin θ.
 ///
-///   v = ξ,   ω = (u2 cos θ − u1 sin θ) / ξ,   ξ̇ = u1 cos θ + u2 sin θ                (5.15)
-///
-/// One step, k: begin() advances ξ_{k−1} to ξ_k over the time since step k−1 (the hold that step
-/// planned, or LawInput::elapsed_s when reports were lost) by the rule that step scheduled; the
-/// law computes u from ξ_k; command() gives (v, ω) held over dt and schedules the advance to
-/// ξ_{k+1}. Two discretisations (DflStep):
-/// - kEuler: ω as (5.15) and ξ_{k+1} = ξ_k + h ξ̇_k (explicit Euler over the elapsed h).
-/// - kVelocityChain: the velocity (ẋ, ẏ) = ξ (cos θ, sin θ) of (5.16) advances exactly under u,
-///   (ẋ, ẏ) + u h; ξ_{k+1} = ±‖(ẋ, ẏ) + u h‖ with the sign of ξ_k, and ω turns the heading to
-///   that velocity over dt. No division by ξ; the direction of motion is kept.
-/// and two rules below the threshold xi_min (DflThreshold):
-/// - kReset: the law resets ξ to ±xi_min before using it when |ξ| < xi_min or ξ crossed 0 since
-///   the previous step (below_threshold(), reset_to()); ξ is never below xi_min in (5.15).
-/// - kCreep: when the velocity the chain would reach creep_horizon_s ahead,
-///   ‖(ẋ, ẏ) + u τ‖, is below xi_min, the heading is not steered (ω = 0) and ξ follows ξ̇ by
-///   Euler, so it may pass through 0. The test looks a fixed τ ahead, not one period: a y error
-///   at rest asks for ‖u τ‖ = kp2 |y| τ, so it is corrected for |y| >= xi_min / (kp2 τ) whatever
-///   the period (with dt in place of τ that bound grows as the period shrinks).
+/// Step k: begin() advances ξ to ξ_k over the time since step k−1 (its dt, or
+/// LawInput::elapsed_s after lost reports) as that step scheduled; command() gives (v, ω) for u
+/// held over dt and schedules the next advance. DflStep: kEuler, ω of (5.15) and ξ += h ξ̇;
+/// kVelocityChain, (ẋ, ẏ) = ξ (cos θ, sin θ) advanced exactly, (ẋ, ẏ) + u h, ξ = ±‖·‖ with the sign
+/// kept and ω the heading change to it over dt (no division by ξ). DflThreshold below xi_min:
+/// kReset, the law sets ξ = ±xi_min when |ξ| < xi_min or ξ crossed 0 (below_threshold(),
+/// reset_to()); kCreep, when ‖(ẋ, ẏ) + u τ‖ < xi_min, τ = creep_horizon_s, ω = 0 and ξ += h ξ̇
+/// (it may pass 0). τ is fixed, not the period: at rest a y error is steered for
+/// |y| >= xi_min / (kp2 τ) whatever the period.
 
 #include <cstdint>
 #include <optional>
@@ -72,8 +61,7 @@ class DflCompensator {
   [[nodiscard]] std::uint32_t resets() const { return resets_; }
 
  private:
-  /// What command() scheduled: ξ_{k+1} as a function of the elapsed time h.
-  enum class Advance : std::uint8_t { kNone, kRate, kChain };
+  enum class Advance : std::uint8_t { kNone, kRate, kChain };  ///< what command() scheduled
   [[nodiscard]] double advanced(double h) const noexcept;
 
   DflCompensatorConfig config_;

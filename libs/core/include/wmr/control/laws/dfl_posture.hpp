@@ -27,25 +27,18 @@
 ///   of s² + kd1 s + kp1, the slow mode of x(t) has the wrong sign, x changes sign, and the robot
 ///   reaches the goal with θ = π (Q* is the limit x(0) → 0 of this). reset() refuses such a ξ(0)
 ///   too, unless refuse_wrong_approach = 0 (the paper's A2 only); a test shows the θ = π arrival.
-/// - Discretisation: the compensator (wmr/control/dfl_compensator.hpp) with
-///   DflStep::kVelocityChain. step() holds v = ξ_k over dt and advances the velocity chain
-///   exactly, (ẋ, ẏ)_{k+1} = (ẋ, ẏ)_k + (u1, u2) h over the time h that really elapsed (one dt, or
-///   LawInput::elapsed_s after lost reports): ξ_{k+1} = ±‖(ẋ, ẏ)_{k+1}‖ with the sign of ξ_k, and
-///   ω is the heading change to that velocity over dt. To first order in dt this is (5.15)
-///   (tested); it has no division by ξ and keeps the direction of motion, as the theorem proves
-///   for the continuous loop. Euler on (5.15) with 50 ms steps was seen in simulation to invert
-///   the motion twice from (0.5, 0.3, −2.5) and to ask up to twice the ω. kSingular is therefore
-///   never returned.
-/// - ξ → 0 at the goal, where ω = (u2 cos θ − u1 sin θ)/ξ is 0/0 (the theorem: ω → 0):
-///   DflThreshold::kCreep. When the chain's velocity creep_horizon_s (τ, default 50 ms) ahead,
-///   ‖(ẋ, ẏ) + u τ‖, is below xi_min_mps (default 1 mm/s, under SuperMARIO's v_m ≈ 7.8 mm/s) the
-///   robot creeps: ω = 0 and ξ follows ξ̇ = u1 cos θ + u2 sin θ, so a residual error behind the
-///   robot (an overshoot from actuator lag) is taken out by a sub-mm/s backup instead of a turn on
-///   the spot by up to π (seen with the supermario profile: the robot turned to θ = −π/2 and
-///   stayed there). With the robot at rest near θ = 0, ξ settles at −kp1 x / kd1, so the law
-///   steers again only for |x| > kd1 xi_min / kp1 = 1.5 mm or |y| > xi_min / (kp2 τ) = 1.7 mm:
-///   both inside the terminal bounds at any period, since τ is not the period (a test at 10 ms;
-///   looking one period ahead instead left |y| < 8.3 mm uncorrected at 10 ms).
+/// - Discretisation: DflCompensator (wmr/control/dfl_compensator.hpp) with kVelocityChain: no
+///   division by ξ, the direction of motion kept (as the theorem proves for the continuous loop),
+///   (5.15) to first order in dt (tested), so kSingular is never returned. Euler on (5.15) with
+///   50 ms steps was seen in simulation to invert the motion twice from (0.5, 0.3, −2.5) and to
+///   ask up to twice the ω.
+/// - ξ → 0 at the goal, where ω of (5.15) is 0/0 (the theorem: ω → 0): kCreep, xi_min_mps = 1 mm/s
+///   (under SuperMARIO's v_m ≈ 7.8 mm/s). A residual error behind the robot (an overshoot from
+///   actuator lag) is taken out by a sub-mm/s backup, not a turn on the spot by up to π (seen
+///   with the supermario profile: the robot turned to θ = −π/2 and stayed there). At rest near
+///   θ = 0, ξ settles at −kp1 x / kd1, so the law steers again only for |x| > kd1 xi_min / kp1 =
+///   1.5 mm or |y| > xi_min / (kp2 creep_horizon_s) = 1.7 mm: inside the terminal bounds at any
+///   period (tested at 10 ms; testing one period ahead left |y| < 8.3 mm at 10 ms).
 /// - The proof orders the roots λ11 < λ12 < λ21 < λ22 < 0 (x roots first); (6.14) and the
 ///   paper's gains (x: −2, −1; y: −4, −3) make the y roots the faster ones, as the proof's
 ///   "y approaches zero faster than x" needs. (6.14) is read that way; the printed order is not

@@ -14,9 +14,7 @@
 /// (x_d, y_d) with linear transients, for kp, kd > 0 and a persistent trajectory (v_d never 0).
 /// ξ(0) = v_d(0) gives pure feedforward from a matched start (first remark of Sec. 5.4).
 ///
-/// Discrete time: the compensator (wmr/control/dfl_compensator.hpp) with DflStep::kEuler and
-/// DflThreshold::kReset: step k outputs v = ξ_k, and ξ_{k+1} = ξ_k + h·ξ̇_k over the time h that
-/// really elapsed until step k+1 (one dt, or LawInput::elapsed_s after lost reports).
+/// Discrete time: DflCompensator (wmr/control/dfl_compensator.hpp), kEuler and kReset.
 /// Singularity ξ = 0: the ξ reset of Sec. 5.4. Before ξ_k is used, if |ξ_k| < xi_min or ξ changed
 /// sign since the previous step (it crossed 0 inside the period), ξ_k is set to ±xi_min, with the
 /// sign of v_d; if v_d = 0, the sign of the previous ξ; at the very first step with ξ = 0 and

@@ -94,6 +94,11 @@ add_test(NAME system.serial_realtime.unplug.cyclonedds
 set_tests_properties(system.serial_realtime.unplug.cyclonedds PROPERTIES LABELS "system"
                      TIMEOUT 240)
 
+# The report is built from what was published: again from the recording, and refused when a
+# control_state's reference is not what the planner sent (run_equals_sim.sh, WMR_TAMPER_PERIOD).
+set_tests_properties(system.run_equals_sim.eight_matched.supermario PROPERTIES
+                     ENVIRONMENT WMR_TAMPER_PERIOD=40)
+
 # The radio losing 10 % of the frames both ways (supermario): the same numbers, but frames_lost
 # counts the uplink's only (the downlink's are not on the bus).
 wmr_run_equals_sim(run_equals_sim.radio_loss.eight_matched.supermario 90 0

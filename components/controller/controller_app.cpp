@@ -259,9 +259,8 @@ class RobotServer {
       ctx_.write(wheel_cmd_,
                  component::to_wheel_command(robot_, k, stamp(k), out.output.command.wheels));
     }
-    ctx_.write(control_state_,
-               component::to_control_state(robot_, k, stamp(k), current_.task_id,
-                                           current_.law.view(), out.output, overruns_));
+    ctx_.write(control_state_, component::to_control_state(robot_, k, stamp(k), current_.task_id,
+                                                           current_.law.view(), out, overruns_));
     return Wait::kOk;
   }
 
@@ -332,7 +331,7 @@ class RobotServer {
                                                          out.output.command.wheels));
       ctx_.write(control_state_,
                  component::to_control_state(robot_, *pose_k_, stamp(*pose_k_), current_.task_id,
-                                             current_.law.view(), out.output, overruns_));
+                                             current_.law.view(), out, overruns_));
       if (out.ended) {
         running_ = false;
         if (!out.ok) failed_ = true;

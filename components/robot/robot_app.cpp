@@ -302,8 +302,9 @@ class RobotApp {
         duration_cast<steady_clock::duration>(duration<double>(core_.config().period_s));
     if (options_.wait_readers) {
       if (!wait_for_readers()) return component::stop_requested() ? 0 : 1;
-      ctx_.log->info("real time: clock readers {}, encoder readers {}, wheel_cmd writers {}: starting",
-                     clock_.matched(), encoders_.matched(), wheel_cmd_.matched());
+      ctx_.log->info(
+          "real time: clock readers {}, encoder readers {}, wheel_cmd writers {}: starting",
+          clock_.matched(), encoders_.matched(), wheel_cmd_.matched());
     }
     auto next = steady_clock::now();
     bus::WheelCommand cmd;

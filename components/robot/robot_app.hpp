@@ -39,8 +39,9 @@ struct RobotOptions {
   bool reconnect = false;           ///< serial: reopen a lost device with backoff
   double silence_timeout_s = 0.25;  ///< serial: link down after this long without a frame
   Pose2 initial_pose;
-  int wait_clock_readers = 3;     ///< clock readers matched before period 0 (lockstep, --wait-readers)
-  int wait_encoder_readers = 1;   ///< encoder readers matched before period 0 (lockstep, --wait-readers)
+  int wait_clock_readers = 3;  ///< clock readers matched before period 0 (lockstep, --wait-readers)
+  int wait_encoder_readers =
+      1;  ///< encoder readers matched before period 0 (lockstep, --wait-readers)
   /// Real time: wait for those readers and a wheel_cmd writer before period 0, as lockstep does
   /// (tests and deployments that must not lose the first periods to discovery).
   bool wait_readers = false;

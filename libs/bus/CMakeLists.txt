@@ -24,8 +24,34 @@ if(NOT WMR_IDL_FILES)
   message(FATAL_ERROR "no IDL files in ${PROJECT_SOURCE_DIR}/idl")
 endif()
 
-add_library(wmr_bus_common STATIC src/messages.cpp src/participant.cpp src/qos_yaml.cpp)
+# The plain structs, their field tables and both backends' converters are generated from the IDL
+# (msggen/msggen.py, docs/BUS.md "Where each definition lives"): adding a field is one IDL change.
+find_program(WMR_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)  # Debian's own first
+find_program(WMR_PYTHON3 python3 REQUIRED)
+set(WMR_MSGGEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/msggen)
+set(WMR_MSGGEN_HEADER ${WMR_MSGGEN_DIR}/wmr/bus/messages_gen.hpp)
+set(WMR_MSGGEN_FASTDDS ${WMR_MSGGEN_DIR}/fastdds/fastdds_convert.hpp
+                       ${WMR_MSGGEN_DIR}/fastdds/fastdds_convert.cpp)
+set(WMR_MSGGEN_CYCLONEDDS ${WMR_MSGGEN_DIR}/cyclonedds/cyclonedds_convert.hpp
+                          ${WMR_MSGGEN_DIR}/cyclonedds/cyclonedds_convert.cpp)
+add_custom_command(
+  OUTPUT ${WMR_MSGGEN_HEADER} ${WMR_MSGGEN_FASTDDS} ${WMR_MSGGEN_CYCLONEDDS}
+  COMMAND ${WMR_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/msggen/msggen.py ${WMR_MSGGEN_DIR}
+          ${WMR_IDL_FILES}
+  # it leaves unchanged files alone; touch them so that ninja sees the outputs up to date
+  COMMAND ${CMAKE_COMMAND} -E touch_nocreate ${WMR_MSGGEN_HEADER} ${WMR_MSGGEN_FASTDDS}
+          ${WMR_MSGGEN_CYCLONEDDS}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/msggen/msggen.py ${WMR_IDL_FILES}
+  COMMENT "msggen: plain messages and converters from idl/"
+  VERBATIM)
+add_custom_target(wmr_msggen DEPENDS ${WMR_MSGGEN_HEADER} ${WMR_MSGGEN_FASTDDS}
+                                     ${WMR_MSGGEN_CYCLONEDDS})
+
+add_library(wmr_bus_common STATIC src/messages.cpp src/participant.cpp src/qos_yaml.cpp
+                                  ${WMR_MSGGEN_HEADER})
+add_dependencies(wmr_bus_common wmr_msggen)
 target_include_directories(wmr_bus_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                                 ${WMR_MSGGEN_DIR}
                                           INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(wmr_bus_common PRIVATE WMR_BUS_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 target_link_libraries(wmr_bus_common PUBLIC Threads::Threads

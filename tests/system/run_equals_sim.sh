@@ -80,4 +80,20 @@ fi
 # wmr-run's exit code comes from the recording; the supervisor's (the launcher's) must agree.
 grep -q "disagrees" "$WORK/run.err" && fail_keep "$(grep disagrees "$WORK/run.err")"
 shm_check || fail "Fast DDS files left in /dev/shm"
+if [[ -n "${WMR_TAMPER_PERIOD:-}" ]]; then
+  # The report comes from what was published: --from-recording gives the same JSON again, and a
+  # control_state whose reference is no reference{j} the planner sent (tampered here, period
+  # WMR_TAMPER_PERIOD of a track step) is refused, naming the period, not reported.
+  "$BIN/wmr-run" "$TASK" --from-recording "$WORK/rec.db" --mode lockstep --profile "$PROFILE" \
+    "${SIM_SETS[@]}" --json > "$WORK/again.json" 2> "$WORK/again.err" || { cat "$WORK/again.err" >&2; fail_keep "--from-recording failed"; }
+  cmp -s "$WORK/run.json" "$WORK/again.json" || fail_keep "--from-recording reports another JSON"
+  cp "$WORK/rec.db" "$WORK/tampered.db"
+  sqlite3 "$WORK/tampered.db" "UPDATE \"mario/control_state\" SET ref_x = ref_x + 0.001 WHERE seq = $WMR_TAMPER_PERIOD" \
+    || fail "cannot tamper with the recording"
+  "$BIN/wmr-run" "$TASK" --from-recording "$WORK/tampered.db" --mode lockstep --profile "$PROFILE" \
+    "${SIM_SETS[@]}" --json > /dev/null 2> "$WORK/tampered.err" && fail_keep "a tampered control_state was reported"
+  grep -q "period $WMR_TAMPER_PERIOD: control_state says the law was given" "$WORK/tampered.err" \
+    || { cat "$WORK/tampered.err" >&2; fail_keep "the refusal does not name period $WMR_TAMPER_PERIOD"; }
+  echo "tampered control_state{$WMR_TAMPER_PERIOD} refused: $(tail -n 1 "$WORK/tampered.err")"
+fi
 echo "OK: identical JSON ($(wc -l < "$WORK/run.json") lines)"

@@ -31,7 +31,10 @@ TOPICS = {  # topic: (type, qos, [(field, SQL type)])
                        ("status", "INTEGER"), ("e1", "REAL"), ("e2", "REAL"), ("e3", "REAL"),
                        ("xi", "REAL"), ("v_nominal", "REAL"), ("omega_nominal", "REAL"),
                        ("v_cmd", "REAL"), ("omega_cmd", "REAL"), ("sigma", "REAL"),
-                       ("overruns", "INTEGER")]),
+                       ("v_scaled", "REAL"), ("omega_scaled", "REAL"), ("v_saturated", "INTEGER"),
+                       ("omega_saturated", "INTEGER"), ("task_t", "REAL"), ("ref_x", "REAL"),
+                       ("ref_y", "REAL"), ("ref_theta", "REAL"), ("ref_v", "REAL"),
+                       ("ref_omega", "REAL"), ("overruns", "INTEGER")]),
     "encoders": ("wmr::msg::EncoderSample", "lockstep",
                  [("robot", "TEXT"), ("seq", "INTEGER"), ("stamp_ns", "INTEGER"),
                   ("dphi_right", "REAL"), ("dphi_left", "REAL"), ("ticks_right", "INTEGER"),
@@ -141,7 +144,11 @@ def main():
         data["control_state"].append(
             (ns(k), robot, k, stamp, TASK_ID, a.law, int(float(r["phase"])), status,
              num(r, "e1"), num(r, "e2"), num(r, "e3"), num(r, "xi"), num(r, "v_nom"),
-             num(r, "omega_nom"), num(r, "v_cmd"), num(r, "omega_cmd"), num(r, "sigma"), 0))
+             num(r, "omega_nom"), num(r, "v_cmd"), num(r, "omega_cmd"), num(r, "sigma"),
+             num(r, "v_nom") / num(r, "sigma"), num(r, "omega_nom") / num(r, "sigma"),
+             int(float(r["v_sat"])), int(float(r["omega_sat"])), num(r, "task_t"),
+             num(r, "x_ref"), num(r, "y_ref"), num(r, "theta_ref"), num(r, "v_ref"),
+             num(r, "omega_ref"), 0))
         if steps[s]["track"]:
             data["reference"].append(
                 (ns(k), robot, k, stamp, TASK_ID, s, num(r, "task_t"), num(r, "x_ref"),

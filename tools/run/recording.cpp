@@ -4,7 +4,6 @@
 #include <optional>
 
 #include "wmr/component/convert.hpp"
-#include "wmr/control/command_path.hpp"
 #include "wmr/telemetry/reader.hpp"
 
 namespace wmr::run {
@@ -82,9 +81,9 @@ Rebuilt rebuild(const fs::path& file, const std::string& robot, const task::Plan
     if (m.task_id == task_id) ref[{m.step, m.seq}] = m;
   }
 
-  auto pose_before = [&](std::uint64_t k, bool inclusive) -> Pose2 {
-    // The newest estimate at or before (inclusive) / before k; the initial pose if none.
-    auto it = inclusive ? pose.upper_bound(k) : pose.lower_bound(k);
+  auto estimate_at = [&](std::uint64_t k) -> Pose2 {
+    // The newest estimate at or before k; the initial pose if none.
+    auto it = pose.upper_bound(k);
     if (it == pose.begin()) return plan.initial_pose;
     --it;
     return it->second;
@@ -96,6 +95,7 @@ Rebuilt rebuild(const fs::path& file, const std::string& robot, const task::Plan
   r.ok = true;
   std::uint64_t unmeasured = 0;
   control::ControllerOutput last_output;
+  std::optional<bus::ControlState> last_cs;
   for (std::uint32_t i = 0; i < plan.steps.size(); ++i) {
     const auto s = start_of.find(i);
     if (s == start_of.end()) break;  // not started: the run ended before
@@ -152,43 +152,86 @@ Rebuilt rebuild(const fs::path& file, const std::string& robot, const task::Plan
       }
       if (!row.measured) ++unmeasured;
       if (row.measured && pose.count(k) == 0) missing("pose");
-      row.estimate = pose_before(k, true);
+      row.estimate = estimate_at(k);
       if (truth_source.estimate) row.truth = row.estimate;
-      const auto rf = ref.find({i, k});
-      if (step.kind == task::StepKind::kTrack && rf == ref.end()) {
-        missing("reference");
-        continue;
-      }
-      switch (step.kind) {
-        case task::StepKind::kTrack:
-          row.reference = component::from_message(rf->second);
-          break;
-        case task::StepKind::kPosture:
-          row.reference = goal_reference(step.goal, row.task_t);
-          break;
-        case task::StepKind::kWait:
-          row.reference = goal_reference(pose_before(k, false), row.task_t);
-          break;
-      }
-      if (const auto c = cs.find(k); c != cs.end()) {
-        const bus::ControlState& m = c->second;
-        control::LawOutput law;
-        law.command = {m.v_nominal, m.omega_nominal};
-        law.status = static_cast<control::LawStatus>(m.status);
-        law.internals.error = {m.e1, m.e2, m.e3};
-        law.internals.xi = m.xi;
-        law.internals.phase = m.phase;
-        last_output.law = law;
-        last_output.command.scaled =
-            control::scale_velocity(law.command, config.command_path.limits);
-        last_output.command.filtered = {m.v_cmd, m.omega_cmd};
-        if (last_output.command.scaled.sigma != m.sigma) {
-          out.warnings.push_back("period " + std::to_string(k) +
-                                 ": recomputed sigma differs from control_state.sigma");
-        }
-      } else {
+      // Everything below comes from what the controller published (control_state): the law's
+      // output, σ and its flags, the scaled and the sent command, and the reference it was given.
+      const auto c = cs.find(k);
+      if (c == cs.end()) {
         missing("control_state");  // lenient: the previous one is used
+        if (!last_cs) continue;    // none yet: nothing to report for this period
+      } else {
+        last_cs = c->second;
       }
+      const bus::ControlState& m = *last_cs;
+      switch (step.kind) {
+        case task::StepKind::kTrack: {
+          // The planner's sample the law was given (with its derivatives): reference{j} for the
+          // newest j <= k whose pose is the one control_state reports — j = k in lockstep, j < k
+          // in real time when reference{k} came after the pose. None such: an error.
+          const bus::ReferenceSample* used = nullptr;
+          const auto is_used = [&](const bus::ReferenceSample& q) {
+            return q.x == m.ref_x && q.y == m.ref_y && q.theta == m.ref_theta;
+          };
+          bool unrecorded = false;  // some reference{j}, j <= k, is not in the recording
+          if (c != cs.end()) {
+            for (std::uint64_t j = k + 1; j-- > start && k - j < 100;) {
+              const auto rf = ref.find({i, j});
+              if (rf == ref.end()) {
+                unrecorded = true;
+              } else if (is_used(rf->second)) {
+                used = &rf->second;
+                break;
+              }
+            }
+          }
+          const auto rk = ref.find({i, k});
+          if (used == nullptr && rk != ref.end() && c != cs.end() && (strict || !unrecorded)) {
+            const bus::ReferenceSample& q = rk->second;
+            throw std::runtime_error(
+                "recording: period " + std::to_string(k) +
+                ": control_state says the law was given "
+                "the reference (" +
+                std::to_string(m.ref_x) + ", " + std::to_string(m.ref_y) + ", " +
+                std::to_string(m.ref_theta) + "), which is no reference{j <= k} of step " +
+                std::to_string(i + 1) + " (reference{k} is (" + std::to_string(q.x) + ", " +
+                std::to_string(q.y) + ", " + std::to_string(q.theta) +
+                ")): the planner and the controller disagree");
+          }
+          if (used == nullptr && c != cs.end()) {
+            // Real time: the one it used is among those the recorder missed (the first periods
+            // may pass before it listens): the pose and feed-forward control_state reports.
+            missing("the planner's reference the law was given");
+            row.reference.t = m.task_t;
+            row.reference.pose = {m.ref_x, m.ref_y, m.ref_theta};
+            row.reference.feedforward = {m.ref_v, m.ref_omega};
+            break;
+          }
+          if (used == nullptr) {
+            if (rk == ref.end()) {
+              missing("reference");
+              continue;
+            }
+            used = &rk->second;  // lenient: control_state{k} is missing, reference{k} is not
+          }
+          row.reference = component::from_message(*used);
+          break;
+        }
+        case task::StepKind::kPosture:
+        case task::StepKind::kWait:
+          row.reference.t = m.task_t;
+          row.reference.pose = {m.ref_x, m.ref_y, m.ref_theta};
+          row.reference.feedforward = {m.ref_v, m.ref_omega};
+          break;
+      }
+      last_output.law.command = {m.v_nominal, m.omega_nominal};
+      last_output.law.status = static_cast<control::LawStatus>(m.status);
+      last_output.law.internals.error = {m.e1, m.e2, m.e3};
+      last_output.law.internals.xi = m.xi;
+      last_output.law.internals.phase = m.phase;
+      last_output.command.scaled = {
+          {m.v_scaled, m.omega_scaled}, m.sigma, m.v_saturated, m.omega_saturated};
+      last_output.command.filtered = {m.v_cmd, m.omega_cmd};
       row.law = last_output.law;
       row.scaled = last_output.command.scaled;
       row.sent = last_output.command.filtered;
@@ -202,11 +245,12 @@ Rebuilt rebuild(const fs::path& file, const std::string& robot, const task::Plan
     }
   }
   for (const auto& [what, n] : skipped) {
-    out.warnings.push_back(std::to_string(n) + " periods without " + what +
-                           (what == "ground_truth" || what == "reference"
-                                ? " (left out of the trace)"
-                            : what == "clock" ? " (measured = a pose exists)"
-                                              : " (the previous sample is used)"));
+    out.warnings.push_back(
+        std::to_string(n) + " periods without " + what +
+        (what == "ground_truth" || what == "reference" ? " (left out of the trace)"
+         : what == "clock"                             ? " (measured = a pose exists)"
+         : what.rfind("the planner", 0) == 0 ? " (its pose and feed-forward from control_state)"
+                                             : " (the previous sample is used)"));
   }
   if (truth_source.estimate) {
     out.warnings.push_back(

@@ -4,10 +4,11 @@
 ///   truth      = ground_truth{k}
 ///   estimate   = pose{k}, or the newest pose before k when period k was not measured (its
 ///                encoder report was lost on the emulated radio)
-///   reference  = reference{k} of the step (track), else the goal (posture) or the last pose
-///                (wait), as task::StepExecutor gives them
-///   law, sent  = control_state{k} (nominal command, status, errors, ξ, phase; v_cmd, ω_cmd)
-///   scaled     = control::scale_velocity(nominal, the profile's limits) (σ and its flags)
+///   law, scaled, sent, reference = control_state{k}, as the controller published them: the law's
+///                output (nominal command, status, errors, ξ, phase), σ and its saturation flags,
+///                the σ-scaled and the sent command, the reference the law was given; for a track
+///                step the planner's reference{j} (j ≤ k) with that pose — none: an error (the
+///                planner and the controller disagree). Nothing is recomputed.
 ///   step       = the task message whose start_period ≤ k, up to its task_status's period e
 /// Periods after the last step's end are ignored (the robot may have begun one more).
 

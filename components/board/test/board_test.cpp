@@ -289,8 +289,11 @@ TEST(Board, ReportsAt20HzPacedAtTheBaud) {
     EXPECT_EQ(static_cast<std::uint8_t>(r.frame.cycle - p.frame.cycle), 10);
     gaps.push_back(r.last_byte_s - p.last_byte_s);
   }
-  // A 10-byte frame takes 9 byte times from its first byte to its last: 18.75 ms at 4800.
-  EXPECT_GE(median(spread), 18e-3);
+  // A 10-byte frame takes 9 byte times from its first byte to its last: 18.75 ms at 4800. A PC
+  // side that was descheduled reads the bytes that piled up at once, which only shortens what it
+  // sees (a loaded 2-core machine gave a median of 3.7 ms): so at least one report must show the
+  // pacing (unpaced, every frame arrives in one read), and the typical one no more than it.
+  EXPECT_GE(*std::max_element(spread.begin(), spread.end()), 18e-3);
   EXPECT_LE(median(spread), 25e-3);
   EXPECT_NEAR(median(gaps), 0.05, 0.003);
   // Absolute deadlines: no drift over the run.

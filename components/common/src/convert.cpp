@@ -290,7 +290,8 @@ WheelSpeeds wheels_of(const bus::WheelCommand& m) {
 
 bus::ControlState to_control_state(std::string_view robot, std::uint32_t seq, std::int64_t stamp_ns,
                                    std::uint32_t task_id, std::string_view law,
-                                   const control::ControllerOutput& out, std::uint32_t overruns) {
+                                   const task::PeriodOutput& period, std::uint32_t overruns) {
+  const control::ControllerOutput& out = period.output;
   bus::ControlState m;
   m.robot.assign_truncated(robot);
   m.seq = seq;
@@ -308,6 +309,16 @@ bus::ControlState to_control_state(std::string_view robot, std::uint32_t seq, st
   m.v_cmd = out.command.filtered.v;
   m.omega_cmd = out.command.filtered.omega;
   m.sigma = out.command.scaled.sigma;
+  m.v_scaled = out.command.scaled.command.v;
+  m.omega_scaled = out.command.scaled.command.omega;
+  m.v_saturated = out.command.scaled.v_saturated;
+  m.omega_saturated = out.command.scaled.omega_saturated;
+  m.task_t = period.task_t;
+  m.ref_x = period.reference.pose.x;
+  m.ref_y = period.reference.pose.y;
+  m.ref_theta = period.reference.pose.theta;
+  m.ref_v = period.reference.feedforward.v;
+  m.ref_omega = period.reference.feedforward.omega;
   m.overruns = overruns;
   return m;
 }

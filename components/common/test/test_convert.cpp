@@ -168,15 +168,19 @@ TEST(ComponentConvert, PoseReferenceWheelsAndControlState) {
   EXPECT_EQ(wm.seq, 9u);
   EXPECT_EQ(wheels_of(wm), w);
 
-  control::ControllerOutput out;
+  task::PeriodOutput period;
+  control::ControllerOutput& out = period.output;
   out.law.command = {0.4, -0.2};
   out.law.status = control::LawStatus::kSingular;
   out.law.internals.error = {1.0, 2.0, 3.0};
   out.law.internals.xi = 0.7;
   out.law.internals.phase = 4;
   out.command.filtered = {0.3, -0.1};
-  out.command.scaled.sigma = 1.5;
-  const bus::ControlState cs = to_control_state("mario", 9, 450'000'000, 2, "polar", out, 3);
+  out.command.scaled = {{0.3, -0.15}, 1.5, false, true};
+  period.task_t = 2.25;
+  period.reference.pose = {1.5, -0.5, 0.25};
+  period.reference.feedforward = {0.2, 0.1};
+  const bus::ControlState cs = to_control_state("mario", 9, 450'000'000, 2, "polar", period, 3);
   EXPECT_EQ(cs.law, "polar");
   EXPECT_EQ(cs.status, static_cast<std::uint8_t>(control::LawStatus::kSingular));
   EXPECT_EQ(cs.e3, 3.0);
@@ -185,6 +189,16 @@ TEST(ComponentConvert, PoseReferenceWheelsAndControlState) {
   EXPECT_EQ(cs.v_nominal, 0.4);
   EXPECT_EQ(cs.omega_cmd, -0.1);
   EXPECT_EQ(cs.sigma, 1.5);
+  EXPECT_EQ(cs.v_scaled, 0.3);
+  EXPECT_EQ(cs.omega_scaled, -0.15);
+  EXPECT_FALSE(cs.v_saturated);
+  EXPECT_TRUE(cs.omega_saturated);
+  EXPECT_EQ(cs.task_t, 2.25);
+  EXPECT_EQ(cs.ref_x, 1.5);
+  EXPECT_EQ(cs.ref_y, -0.5);
+  EXPECT_EQ(cs.ref_theta, 0.25);
+  EXPECT_EQ(cs.ref_v, 0.2);
+  EXPECT_EQ(cs.ref_omega, 0.1);
   EXPECT_EQ(cs.overruns, 3u);
 
   const bus::GroundTruth g = to_ground_truth("mario", 3, 150'000'000, p, v);

@@ -4,62 +4,6 @@
 
 namespace wmr::bus {
 
-std::string_view type_name(MessageKind kind) noexcept {
-  switch (kind) {
-    case MessageKind::kWheelCommand:
-      return WheelCommand::kTypeName;
-    case MessageKind::kEncoderSample:
-      return EncoderSample::kTypeName;
-    case MessageKind::kPose:
-      return Pose::kTypeName;
-    case MessageKind::kGroundTruth:
-      return GroundTruth::kTypeName;
-    case MessageKind::kReferenceSample:
-      return ReferenceSample::kTypeName;
-    case MessageKind::kControlState:
-      return ControlState::kTypeName;
-    case MessageKind::kTask:
-      return Task::kTypeName;
-    case MessageKind::kTaskStatus:
-      return TaskStatus::kTypeName;
-    case MessageKind::kClock:
-      return Clock::kTypeName;
-    case MessageKind::kRobotStatus:
-      return RobotStatus::kTypeName;
-  }
-  return "?";
-}
-
-std::string_view to_string(TaskKind k) noexcept {
-  switch (k) {
-    case TaskKind::kIdle:
-      return "idle";
-    case TaskKind::kTrack:
-      return "track";
-    case TaskKind::kPosture:
-      return "posture";
-    case TaskKind::kWait:
-      return "wait";
-  }
-  return "?";
-}
-
-std::string_view to_string(TaskState s) noexcept {
-  switch (s) {
-    case TaskState::kPending:
-      return "pending";
-    case TaskState::kRunning:
-      return "running";
-    case TaskState::kSucceeded:
-      return "succeeded";
-    case TaskState::kFailed:
-      return "failed";
-    case TaskState::kCancelled:
-      return "cancelled";
-  }
-  return "?";
-}
-
 bool is_valid_robot_name(std::string_view robot) noexcept {
   if (robot.empty() || robot.size() > kRobotNameMax) return false;
   const auto is_alpha = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); };

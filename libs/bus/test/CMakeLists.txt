@@ -42,6 +42,13 @@ target_link_libraries(wmr_bus_unit_tests PRIVATE wmr_bus_test_support wmr_warnin
 gtest_discover_tests(wmr_bus_unit_tests TEST_PREFIX "bus.unit."
   DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 60)
 
+# msggen (the IDL → C++ generator): crafted IDL files are refused with file:line; a good one
+# generates the same text twice.
+add_test(NAME bus.unit.msggen_refuses_bad_idl
+  COMMAND bash ${PROJECT_SOURCE_DIR}/libs/bus/msggen/test/msggen_errors.sh ${WMR_PYTHON3}
+          ${PROJECT_SOURCE_DIR}/libs/bus/msggen/msggen.py)
+set_tests_properties(bus.unit.msggen_refuses_bad_idl PROPERTIES LABELS "bus;unit" TIMEOUT 60)
+
 # Fast DDS ↔ Cyclone DDS, every topic type, both ways.
 add_executable(wmr_bus_interop_tests test_interop.cpp)
 target_link_libraries(wmr_bus_interop_tests PRIVATE wmr_bus_test_support wmr_warnings)

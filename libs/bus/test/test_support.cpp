@@ -159,6 +159,16 @@ ControlState make_sample<ControlState>(int i) {
   m.v_cmd = d(i, 13);
   m.omega_cmd = d(i, 14);
   m.sigma = 1.0 + d(i, 15);
+  m.v_scaled = d(i, 17);
+  m.omega_scaled = -d(i, 18);
+  m.v_saturated = true;
+  m.omega_saturated = true;
+  m.task_t = 0.05 * i + 0.01;
+  m.ref_x = d(i, 19);
+  m.ref_y = -d(i, 20);
+  m.ref_theta = d(i, 21);
+  m.ref_v = d(i, 22);
+  m.ref_omega = -d(i, 23);
   m.overruns = u(i, 16);
   return m;
 }

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "internal.hpp"
 #include "test_support.hpp"
@@ -83,6 +85,32 @@ TEST(BusMessages, WithinBoundsChecksEverySequence) {
   t.trajectory.waypoints.resize(kWaypointsMax + 1);
   EXPECT_FALSE(within_bounds(t));
   EXPECT_TRUE(within_bounds(make_sample<Pose>(0)));
+}
+
+// The fields of make_sample<T> left at their default, by name.
+template <class T>
+std::vector<std::string> fields_at_default(const T& m) {
+  const T d{};
+  std::vector<std::string> out;
+  std::apply(
+      [&](const auto&... f) {
+        ((m.*(f.member) == d.*(f.member) ? void(out.emplace_back(f.name)) : void()), ...);
+      },
+      fields_of(static_cast<const T*>(nullptr)));
+  return out;
+}
+
+// A field added to an IDL file (one change: the structs, field tables and converters are generated
+// from it, docs/BUS.md) is tested by every conversion, interop and recording test once
+// make_sample sets it: this is what fails until it does.
+template <class T>
+void expect_every_field_set() {
+  EXPECT_EQ(fields_at_default(make_sample<T>(1)), std::vector<std::string>{})
+      << T::kTypeName << ": set these fields in make_sample (test_support.cpp)";
+}
+
+TEST(BusMessages, EverySampleSetsEveryFieldAwayFromItsDefault) {
+  std::apply([](auto... m) { (expect_every_field_set<decltype(m)>(), ...); }, AllMessages{});
 }
 
 TEST(BusBackends, UnknownBackendListsTheAvailableOnes) {

@@ -12,6 +12,7 @@
 #include "wmr/robot/encoder_sample.hpp"
 #include "wmr/robot/robot_core.hpp"
 #include "wmr/robot/wheel_driver.hpp"
+#include "wmr/task/executor.hpp"
 #include "wmr/task/plan.hpp"
 #include "wmr/trajectory/reference.hpp"
 
@@ -74,11 +75,12 @@ bus::WheelCommand to_wheel_command(std::string_view robot, std::uint32_t seq, st
                                    const WheelSpeeds& wheels);
 WheelSpeeds wheels_of(const bus::WheelCommand& message);
 
-/// A controller step as telemetry: law internals, nominal command, the command sent (after σ and
-/// the filter) and σ.
+/// A controller step as telemetry: law internals, nominal command, σ and the saturation flags, the
+/// command after σ-scaling and after the filter (the one sent), and the reference the law was
+/// given with its task time — everything `wmr run`'s report is built from.
 bus::ControlState to_control_state(std::string_view robot, std::uint32_t seq, std::int64_t stamp_ns,
                                    std::uint32_t task_id, std::string_view law,
-                                   const control::ControllerOutput& output, std::uint32_t overruns);
+                                   const task::PeriodOutput& period, std::uint32_t overruns);
 
 /// k · T_s in ns (lockstep stamps).
 std::int64_t period_stamp_ns(std::uint64_t period, double period_s);

@@ -23,6 +23,7 @@ import base64
 import datetime
 import html
 import json
+import math
 import os
 import sqlite3
 import subprocess
@@ -124,6 +125,66 @@ def recording_stats(rec):
     return samples, gaps, fmt
 
 
+# The transient of an off-trajectory start (Sec. 5.5: the linear and the DFL transients are "quite
+# similar, although a smaller overshoot is experienced with dynamic feedback linearisation").
+TRANSIENT_TOL_M = 0.001  # a rise of e_p above its running minimum by more than this ends the descent
+TRANSIENT_BAND_M = 0.01  # the settle band of ||e_p||: 1 cm
+
+
+def transient(t, ep, tol=TRANSIENT_TOL_M, band=TRANSIENT_BAND_M):
+    """The transient of the error norm ep[k] at times t[k] (one entry per control period):
+      first minimum: the smallest ep over the descent from the start, the descent ending at the
+        first period where ep rises more than tol above its running minimum (a rise within tol,
+        e.g. odometry quantisation or a plateau, does not end it); if ep never rises so, the
+        first minimum is the overall minimum and there is no rebound;
+      overshoot: the largest ep after the first minimum minus the first minimum (m, >= 0; 0 if
+        it never rises again);
+      settle: the first t after which ep < band at every later period (None if the last period
+        is not within band).
+    Returns a dict: e0_m, min_m, min_t_s, overshoot_m, peak_m, peak_t_s, settle_s (times as
+    given in t); None if there are no samples."""
+    if not ep:
+        return None
+    kmin = 0
+    for k in range(1, len(ep)):
+        if ep[k] < ep[kmin]:
+            kmin = k
+        elif ep[k] > ep[kmin] + tol:
+            break
+    kpeak = max(range(kmin, len(ep)), key=lambda k: ep[k])
+    settle = None
+    for k in range(len(ep) - 1, -1, -1):
+        if not ep[k] < band:
+            break
+        settle = t[k]
+    return {"e0_m": ep[0], "min_m": ep[kmin], "min_t_s": t[kmin],
+            "overshoot_m": ep[kpeak] - ep[kmin], "peak_m": ep[kpeak], "peak_t_s": t[kpeak],
+            "settle_s": settle}
+
+
+def transient_of_run(run, use_truth=False):
+    """transient() of ||e_p|| = |(x, y) - (x_ref, y_ref)| over the run's tracking periods, times
+    from the first of them: odometric (x_est, y_est), as the paper's and the report's errors,
+    or the ground truth with use_truth. None if the run tracks nothing."""
+    t, ep = [], []
+    for k in range(len(run.t)):
+        if run.kind[k] != "track" or run.xr[k] != run.xr[k] or run.yr[k] != run.yr[k]:
+            continue  # not tracking, or no reference sample (NaN)
+        x, y = (run.x[k], run.y[k]) if use_truth else (run.xe[k], run.ye[k])
+        t.append(run.t[k])
+        ep.append(math.hypot(x - run.xr[k], y - run.yr[k]))
+    if not t:
+        return None
+    return transient([tk - t[0] for tk in t], ep)
+
+
+def transient_text(tr):
+    settle = "never" if tr["settle_s"] is None else f"{tr['settle_s']:.2f} s"
+    return (f"from {100 * tr['e0_m']:.2f} cm to a first minimum of {100 * tr['min_m']:.2f} cm "
+            f"at {tr['min_t_s']:.2f} s, overshoot {100 * tr['overshoot_m']:.2f} cm (peak "
+            f"{100 * tr['peak_m']:.2f} cm at {tr['peak_t_s']:.2f} s), < 1 cm from {settle}")
+
+
 def remove_recording(rec):
     """REC and its parts (REC.1.db, ...), WAL and shared-memory files, and kept attempts."""
     stem = rec[:-3]
@@ -201,6 +262,8 @@ def run_one(entry, i, n, a, out):
             run = wmr_plot.load_recording(rec)
             res["warnings"] = run.warnings
             res["figures"] = wmr_plot.plot(run, figs, strobe, f"{scenario} / {law}")
+            if run.tracking:
+                res["transient"] = transient_of_run(run)
             res["samples"], res["gaps"], res["format"] = recording_stats(rec)
         except (wmr_plot.InputError, OSError, ValueError, sqlite3.DatabaseError) as e:
             res["problems"].append(f"figures: {e}")
@@ -289,9 +352,25 @@ def by(results, scenario, law):
     return None
 
 
+def transient_by(results, scenario, law):
+    for r in results:
+        if r["scenario"] == scenario and r["law"] == law and r.get("transient"):
+            return r["transient"]
+    return None
+
+
 def checks(results):
     """The paper's orderings and statements, checked on the measured numbers: (claim, ours, ok)."""
     out = []
+    tl, td = (transient_by(results, "eight_offset", x) for x in ("linear", "dfl"))
+    if tl and td:
+        # From each run's recording: odometric ||e_p|| over the track step (transient_of_run).
+        out.append(("eight_offset: smaller overshoot with DFL than linear (Sec. 5.5: \"quite "
+                    "similar, although a smaller overshoot is experienced with dynamic feedback "
+                    "linearisation\"; overshoot = max ‖e_p‖ after its first minimum − that "
+                    "minimum)",
+                    f"dfl {transient_text(td)}; linear {transient_text(tl)}",
+                    td["overshoot_m"] < tl["overshoot_m"]))
     lin, non, dfl = (by(results, "eight_matched", x) for x in ("linear", "nonlinear", "dfl"))
     if lin and non and dfl:
         m = [x["mean_ep_m"] * 100 for x in (lin, non, dfl)]

@@ -63,6 +63,11 @@ if(WMR_BUILD_TESTS)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report/check_paper_tasks.py
                    $<TARGET_FILE:wmr-sim>)
   set_tests_properties(report_paper_tasks PROPERTIES LABELS "tools;report" TIMEOUT 120)
+  # wmr report's transient of ||e_p|| (first minimum, overshoot, 1 cm settle; the claim "smaller
+  # overshoot with DFL") on synthetic error series and a synthetic run.
+  add_test(NAME report_transient
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report/test_transient.py)
+  set_tests_properties(report_transient PROPERTIES LABELS "tools;report" TIMEOUT 60)
   # wmr report refuses bad options before it starts anything (exit 2, the bad value named).
   set(r "/usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/report/wmr_report.py' --out $d/r --wmr-run '$<TARGET_FILE:wmr-sim>'")
   add_test(NAME report_bad_input

@@ -21,65 +21,48 @@ import os
 import sqlite3
 import sys
 
-TOPICS = {  # topic: (type, qos, [(field, SQL type)])
-    "clock": ("wmr::msg::Clock", "command",
-              [("seq", "INTEGER"), ("sim_time_ns", "INTEGER"), ("step", "INTEGER"),
-               ("measured", "INTEGER")]),
-    "control_state": ("wmr::msg::ControlState", "lockstep",
-                      [("robot", "TEXT"), ("seq", "INTEGER"), ("stamp_ns", "INTEGER"),
-                       ("task_id", "INTEGER"), ("law", "TEXT"), ("phase", "INTEGER"),
-                       ("status", "INTEGER"), ("e1", "REAL"), ("e2", "REAL"), ("e3", "REAL"),
-                       ("xi", "REAL"), ("v_nominal", "REAL"), ("omega_nominal", "REAL"),
-                       ("v_cmd", "REAL"), ("omega_cmd", "REAL"), ("sigma", "REAL"),
-                       ("v_scaled", "REAL"), ("omega_scaled", "REAL"), ("v_saturated", "INTEGER"),
-                       ("omega_saturated", "INTEGER"), ("task_t", "REAL"), ("ref_x", "REAL"),
-                       ("ref_y", "REAL"), ("ref_theta", "REAL"), ("ref_v", "REAL"),
-                       ("ref_omega", "REAL"), ("overruns", "INTEGER")]),
-    "encoders": ("wmr::msg::EncoderSample", "lockstep",
-                 [("robot", "TEXT"), ("seq", "INTEGER"), ("stamp_ns", "INTEGER"),
-                  ("dphi_right", "REAL"), ("dphi_left", "REAL"), ("ticks_right", "INTEGER"),
-                  ("ticks_left", "INTEGER")]),
-    "ground_truth": ("wmr::msg::GroundTruth", "lockstep",
-                     [("robot", "TEXT"), ("seq", "INTEGER"), ("stamp_ns", "INTEGER"),
-                      ("x", "REAL"), ("y", "REAL"), ("theta", "REAL"), ("v", "REAL"),
-                      ("omega", "REAL")]),
-    "pose": ("wmr::msg::Pose", "lockstep",
-             [("robot", "TEXT"), ("seq", "INTEGER"), ("stamp_ns", "INTEGER"), ("x", "REAL"),
-              ("y", "REAL"), ("theta", "REAL"), ("v", "REAL"), ("omega", "REAL")]),
-    "reference": ("wmr::msg::ReferenceSample", "lockstep",
-                  [("robot", "TEXT"), ("seq", "INTEGER"), ("stamp_ns", "INTEGER"),
-                   ("task_id", "INTEGER"), ("step", "INTEGER"), ("t", "REAL"), ("x", "REAL"),
-                   ("y", "REAL"), ("theta", "REAL"), ("v", "REAL"), ("omega", "REAL"),
-                   ("x_dot", "REAL"), ("y_dot", "REAL"), ("x_ddot", "REAL"),
-                   ("y_ddot", "REAL")]),
-    "task": ("wmr::msg::Task", "command",
-             [("robot", "TEXT"), ("task_id", "INTEGER"), ("step", "INTEGER"),
-              ("steps_total", "INTEGER"), ("start_period", "INTEGER"), ("label", "TEXT"),
-              ("kind", "TEXT"), ("law", "TEXT"), ("params", "TEXT"), ("goal.x", "REAL"),
-              ("goal.y", "REAL"), ("goal.theta", "REAL"), ("trajectory.type", "TEXT"),
-              ("trajectory.timing", "TEXT"), ("trajectory.params", "TEXT"),
-              ("trajectory.waypoints", "TEXT"), ("trajectory.backward", "INTEGER"),
-              ("has_xi0", "INTEGER"), ("xi0", "REAL"), ("timeout_s", "REAL"),
-              ("timeout_fails", "INTEGER"), ("terminal_bounds", "INTEGER"),
-              ("within_distance_m", "REAL")]),
-    "task_status": ("wmr::msg::TaskStatus", "command",
-                    [("robot", "TEXT"), ("source", "TEXT"), ("task_id", "INTEGER"),
-                     ("step", "INTEGER"), ("stamp_ns", "INTEGER"), ("period", "INTEGER"),
-                     ("state", "TEXT"), ("progress", "REAL"), ("message", "TEXT")]),
-    "wheel_cmd": ("wmr::msg::WheelCommand", "lockstep",
-                  [("robot", "TEXT"), ("seq", "INTEGER"), ("stamp_ns", "INTEGER"),
-                   ("omega_right", "REAL"), ("omega_left", "REAL")]),
-    "robot_status": ("wmr::msg::RobotStatus", "command",
-                     [("robot", "TEXT"), ("seq", "INTEGER"), ("stamp_ns", "INTEGER"),
-                      ("period", "INTEGER"), ("driver", "TEXT"), ("device", "TEXT"),
-                      ("link_state", "INTEGER"), ("link_reason", "TEXT")]
-                     + [(c, "INTEGER") for c in (
-                         "accepted", "non_finite", "out_of_range", "out_of_sequence", "stale",
-                         "watchdog_stops", "frames_rx", "frames_tx", "bytes_rx", "bytes_tx",
-                         "crc_errors", "bad_frames", "resyncs", "seq_gaps", "duplicates",
-                         "frames_lost", "superseded", "link_downs", "reconnects")]),
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "libs", "bus", "msggen"))
+import msggen  # noqa: E402  (the IDL reader of the build: the columns come from idl/, not from here)
+
+# topic suffix: (IDL file, the recorder's QoS profile), as in kTopicTable (libs/bus topics.hpp)
+TOPIC_FILES = {
+    "clock": ("clock", "command"), "control_state": ("control_state", "lockstep"),
+    "encoders": ("encoder_sample", "lockstep"), "ground_truth": ("ground_truth", "lockstep"),
+    "pose": ("pose", "lockstep"), "reference": ("reference_sample", "lockstep"),
+    "task": ("task", "command"), "task_status": ("task_status", "command"),
+    "wheel_cmd": ("wheel_command", "lockstep"), "robot_status": ("robot_status", "command"),
 }
-ROBOT_STATUS_COUNTERS = 19
+
+
+def idl_columns(struct, prefix=""):
+    """The recording's columns of an IDL struct (libs/telemetry's codec): nested structs flattened
+    as `a.b`; sequences, strings and enums TEXT; booleans and integers INTEGER; floats REAL."""
+    out = []
+    for m in struct.members:
+        name, t = prefix + m.name, m.type
+        if t.kind == "struct":
+            out += idl_columns(msggen.TYPES[t.name], name + ".")
+        elif t.kind in ("string", "enum", "seq"):
+            out.append((name, "TEXT"))
+        else:
+            out.append((name, "REAL" if t.name in ("float", "double") else "INTEGER"))
+    return out
+
+
+def load_topics():
+    order = []
+    for f in sorted(os.listdir(os.path.join(ROOT, "idl"))):
+        if f.endswith(".idl"):
+            msggen.parse(os.path.join(ROOT, "idl", f), msggen.TYPES, order)
+    topics = {}
+    for topic, (stem, qos) in TOPIC_FILES.items():
+        struct = msggen.TYPES[msggen.camel(stem)]
+        topics[topic] = ("::".join(struct.module + [struct.name]), qos, idl_columns(struct))
+    return topics
+
+
+TOPICS = load_topics()  # topic: (type, qos, [(column, SQL type)])
 START_NS = 1_800_000_000_000_000_000
 TASK_ID = 4242
 
@@ -129,53 +112,64 @@ def main():
         k = round(num(r, "t") / ts)
         s = int(float(r["step"]))
         stamp = round(k * ts * 1e9)
-        data["clock"].append((ns(k), k, stamp, k, int(float(r["measured"]))))
+        data["clock"].append((ns(k), {"seq": k, "sim_time_ns": stamp, "step": k,
+                                      "measured": int(float(r["measured"]))}))
         measured += int(float(r["measured"]))
         if k % status_every == 0:
-            counters = [0] * ROBOT_STATUS_COUNTERS
-            counters[0] = counters[6] = counters[7] = measured  # accepted, frames_rx, frames_tx
-            data["robot_status"].append((ns(k), robot, len(data["robot_status"]), stamp, k,
-                                         "emulator", "", 0, "", *counters))
-        data["ground_truth"].append((ns(k), robot, k, stamp, num(r, "x"), num(r, "y"),
-                                     num(r, "theta"), 0.0, 0.0))
-        data["pose"].append((ns(k), robot, k, stamp, num(r, "x_est"), num(r, "y_est"),
-                             num(r, "theta_est"), 0.0, 0.0))
+            data["robot_status"].append((ns(k), {
+                "robot": robot, "seq": len(data["robot_status"]), "stamp_ns": stamp, "period": k,
+                "driver": "emulator", "accepted": measured, "frames_rx": measured,
+                "frames_tx": measured}))
+        data["ground_truth"].append((ns(k), {"robot": robot, "seq": k, "stamp_ns": stamp,
+                                             "x": num(r, "x"), "y": num(r, "y"),
+                                             "theta": num(r, "theta")}))
+        data["pose"].append((ns(k), {"robot": robot, "seq": k, "stamp_ns": stamp,
+                                     "x": num(r, "x_est"), "y": num(r, "y_est"),
+                                     "theta": num(r, "theta_est")}))
         status = {"ok": 0, "invalid_input": 1, "not_reset": 2, "singular": 3}.get(r["status"], 0)
-        data["control_state"].append(
-            (ns(k), robot, k, stamp, TASK_ID, a.law, int(float(r["phase"])), status,
-             num(r, "e1"), num(r, "e2"), num(r, "e3"), num(r, "xi"), num(r, "v_nom"),
-             num(r, "omega_nom"), num(r, "v_cmd"), num(r, "omega_cmd"), num(r, "sigma"),
-             num(r, "v_nom") / num(r, "sigma"), num(r, "omega_nom") / num(r, "sigma"),
-             int(float(r["v_sat"])), int(float(r["omega_sat"])), num(r, "task_t"),
-             num(r, "x_ref"), num(r, "y_ref"), num(r, "theta_ref"), num(r, "v_ref"),
-             num(r, "omega_ref"), 0))
+        sigma = num(r, "sigma")
+        data["control_state"].append((ns(k), {
+            "robot": robot, "seq": k, "stamp_ns": stamp, "task_id": TASK_ID, "law": a.law,
+            "phase": int(float(r["phase"])), "status": status, "e1": num(r, "e1"),
+            "e2": num(r, "e2"), "e3": num(r, "e3"), "xi": num(r, "xi"),
+            "v_nominal": num(r, "v_nom"), "omega_nominal": num(r, "omega_nom"),
+            "v_cmd": num(r, "v_cmd"), "omega_cmd": num(r, "omega_cmd"), "sigma": sigma,
+            "v_scaled": num(r, "v_nom") / sigma, "omega_scaled": num(r, "omega_nom") / sigma,
+            "v_saturated": int(float(r["v_sat"])), "omega_saturated": int(float(r["omega_sat"])),
+            "task_t": num(r, "task_t"), "ref_x": num(r, "x_ref"), "ref_y": num(r, "y_ref"),
+            "ref_theta": num(r, "theta_ref"), "ref_v": num(r, "v_ref"),
+            "ref_omega": num(r, "omega_ref")}))
         if steps[s]["track"]:
-            data["reference"].append(
-                (ns(k), robot, k, stamp, TASK_ID, s, num(r, "task_t"), num(r, "x_ref"),
-                 num(r, "y_ref"), num(r, "theta_ref"), num(r, "v_ref"), num(r, "omega_ref"),
-                 0.0, 0.0, 0.0, 0.0))
+            data["reference"].append((ns(k), {
+                "robot": robot, "seq": k, "stamp_ns": stamp, "task_id": TASK_ID, "step": s,
+                "t": num(r, "task_t"), "x": num(r, "x_ref"), "y": num(r, "y_ref"),
+                "theta": num(r, "theta_ref"), "v": num(r, "v_ref"), "omega": num(r, "omega_ref")}))
     laws = []
     for s, st in sorted(steps.items()):
         kind = "track" if st["track"] else "posture"
         label = f"{kind} step {s + 1}"
         laws.append({"label": label, "kind": kind, "law": a.law, "params": {}})
         g = st["goal"] if kind == "posture" else (0.0, 0.0, 0.0)
-        data["task"].append(
-            (ns(st["first"]) - 1000, robot, TASK_ID, s, len(steps), st["first"], label, kind,
-             a.law, "[]", g[0], g[1], g[2], "eight" if st["track"] else "", "constant", "[]",
-             "[]", 0, 0, 0.0, 100.0, 0, 0, 0.0))
+        data["task"].append((ns(st["first"]) - 1000, {
+            "robot": robot, "task_id": TASK_ID, "step": s, "steps_total": len(steps),
+            "start_period": st["first"], "label": label, "kind": kind, "law": a.law,
+            "goal.x": g[0], "goal.y": g[1], "goal.theta": g[2],
+            "trajectory.type": "eight" if st["track"] else "", "trajectory.timing": "constant",
+            "timeout_s": 100.0}))
         for source in ("controller", "supervisor"):
-            data["task_status"].append((ns(st["first"]), robot, source, TASK_ID, s,
-                                        round(st["first"] * ts * 1e9), st["first"], "running",
-                                        0.0, ""))
+            data["task_status"].append((ns(st["first"]), {
+                "robot": robot, "source": source, "task_id": TASK_ID, "step": s,
+                "stamp_ns": round(st["first"] * ts * 1e9), "period": st["first"],
+                "state": "running"}))
         for source in ("controller", "supervisor"):
-            data["task_status"].append((ns(st["last"]), robot, source, TASK_ID, s,
-                                        round(st["last"] * ts * 1e9), st["last"], "succeeded",
-                                        1.0, "time"))
+            data["task_status"].append((ns(st["last"]), {
+                "robot": robot, "source": source, "task_id": TASK_ID, "step": s,
+                "stamp_ns": round(st["last"] * ts * 1e9), "period": st["last"],
+                "state": "succeeded", "progress": 1.0, "message": "time"}))
     last = max(st["last"] for st in steps.values())
-    data["task"].append((ns(last) + 1000, robot, TASK_ID, len(steps), len(steps), last + 1,
-                         "", "idle", "", "[]", 0.0, 0.0, 0.0, "", "", "[]", "[]", 0, 0, 0.0, 0.0,
-                         0, 0, 0.0))
+    data["task"].append((ns(last) + 1000, {
+        "robot": robot, "task_id": TASK_ID, "step": len(steps), "steps_total": len(steps),
+        "start_period": last + 1, "kind": "idle"}))
 
     # Parts (--split-rows N): periods [i N, (i + 1) N) in part i, each row where its recv_ns falls.
     nparts = 1
@@ -190,6 +184,21 @@ def main():
                 for t, rows_t in data.items()}
         write_part(path, part, mine, a, robot, ts, laws)
         print(path)
+
+
+def default_of(column, sql_type, type_name):
+    """The recording's value of a field left at its IDL default."""
+    struct = msggen.TYPES[type_name.split("::")[-1]]
+    for part in column.split(".")[:-1]:
+        struct = msggen.TYPES[next(m for m in struct.members if m.name == part).type.name]
+    member = next(m for m in struct.members if m.name == column.split(".")[-1])
+    if member.type.kind == "seq":
+        return "[]"
+    if member.type.kind == "enum":
+        return msggen.TYPES[member.type.name].values[0][2]
+    if member.default is not None:
+        return float(member.default)
+    return {"TEXT": "", "REAL": 0.0}.get(sql_type, 0)
 
 
 def write_part(path, part, data, a, robot, ts, laws):
@@ -220,7 +229,10 @@ def write_part(path, part, data, a, robot, ts, laws):
         table = f"{robot}/{topic}"
         cols = ", ".join(["recv_ns INTEGER"] + [f'"{n}" {t}' for n, t in fields])
         db.execute(f'CREATE TABLE "{table}"({cols})')
-        rows_t = [] if topic in a.empty_table else data[topic]
+        # Each row: recv_ns, then its fields in IDL order; a field the trace does not give is
+        # the IDL default (0, "", the first enumerator, an empty sequence "[]").
+        rows_t = [(recv, *(v.get(n, default_of(n, t, typ)) for n, t in fields))
+                  for recv, v in ([] if topic in a.empty_table else data[topic])]
         if rows_t:
             marks = ", ".join("?" * (len(fields) + 1))
             db.executemany(f'INSERT INTO "{table}" VALUES ({marks})', rows_t)

@@ -34,18 +34,19 @@ set(WMR_MSGGEN_FASTDDS ${WMR_MSGGEN_DIR}/fastdds/fastdds_convert.hpp
                        ${WMR_MSGGEN_DIR}/fastdds/fastdds_convert.cpp)
 set(WMR_MSGGEN_CYCLONEDDS ${WMR_MSGGEN_DIR}/cyclonedds/cyclonedds_convert.hpp
                           ${WMR_MSGGEN_DIR}/cyclonedds/cyclonedds_convert.cpp)
+# msggen rewrites only the files whose text changed; they are byproducts (ninja restats them, so
+# a change of the converters alone does not recompile what includes messages.hpp) and the stamp
+# says when it last ran.
 add_custom_command(
-  OUTPUT ${WMR_MSGGEN_HEADER} ${WMR_MSGGEN_FASTDDS} ${WMR_MSGGEN_CYCLONEDDS}
+  OUTPUT ${WMR_MSGGEN_DIR}/msggen.stamp
+  BYPRODUCTS ${WMR_MSGGEN_HEADER} ${WMR_MSGGEN_FASTDDS} ${WMR_MSGGEN_CYCLONEDDS}
   COMMAND ${WMR_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/msggen/msggen.py ${WMR_MSGGEN_DIR}
           ${WMR_IDL_FILES}
-  # it leaves unchanged files alone; touch them so that ninja sees the outputs up to date
-  COMMAND ${CMAKE_COMMAND} -E touch_nocreate ${WMR_MSGGEN_HEADER} ${WMR_MSGGEN_FASTDDS}
-          ${WMR_MSGGEN_CYCLONEDDS}
+  COMMAND ${CMAKE_COMMAND} -E touch ${WMR_MSGGEN_DIR}/msggen.stamp
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/msggen/msggen.py ${WMR_IDL_FILES}
   COMMENT "msggen: plain messages and converters from idl/"
   VERBATIM)
-add_custom_target(wmr_msggen DEPENDS ${WMR_MSGGEN_HEADER} ${WMR_MSGGEN_FASTDDS}
-                                     ${WMR_MSGGEN_CYCLONEDDS})
+add_custom_target(wmr_msggen DEPENDS ${WMR_MSGGEN_DIR}/msggen.stamp)
 
 add_library(wmr_bus_common STATIC src/messages.cpp src/participant.cpp src/qos_yaml.cpp
                                   ${WMR_MSGGEN_HEADER})

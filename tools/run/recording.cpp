@@ -5,6 +5,7 @@
 
 #include "wmr/component/convert.hpp"
 #include "wmr/telemetry/reader.hpp"
+#include "wmr/util/format.hpp"
 
 namespace wmr::run {
 
@@ -33,6 +34,30 @@ std::map<std::uint64_t, T> by_seq(const std::vector<telemetry::Stamped<T>>& v) {
   std::map<std::uint64_t, T> out;
   for (const auto& s : v) out[s.msg.seq] = s.msg;
   return out;
+}
+
+/// The reference control_state says the law was given (pose and feed-forward, at its task time).
+ReferenceSample reference_of(const bus::ControlState& m) {
+  ReferenceSample r;
+  r.t = m.task_t;
+  r.pose = {m.ref_x, m.ref_y, m.ref_theta};
+  r.feedforward = {m.ref_v, m.ref_omega};
+  return r;
+}
+
+std::string pose_text(double x, double y, double theta) {
+  return "(" + format_number(x) + ", " + format_number(y) + ", " + format_number(theta) + ")";
+}
+
+/// The row's law output, σ-scaled and sent command, as the controller published them.
+void fill_command(const bus::ControlState& m, sim::TraceRow& row) {
+  row.law.command = {m.v_nominal, m.omega_nominal};
+  row.law.status = static_cast<control::LawStatus>(m.status);
+  row.law.internals.error = {m.e1, m.e2, m.e3};
+  row.law.internals.xi = m.xi;
+  row.law.internals.phase = m.phase;
+  row.scaled = {{m.v_scaled, m.omega_scaled}, m.sigma, m.v_saturated, m.omega_saturated};
+  row.sent = {m.v_cmd, m.omega_cmd};
 }
 
 }  // namespace
@@ -94,8 +119,8 @@ Rebuilt rebuild(const fs::path& file, const std::string& robot, const task::Plan
   r.config = config;
   r.ok = true;
   std::uint64_t unmeasured = 0;
-  control::ControllerOutput last_output;
-  std::optional<bus::ControlState> last_cs;
+  std::optional<bus::ControlState>
+      last_cs;  // lenient: the previous one stands in for a missing one
   for (std::uint32_t i = 0; i < plan.steps.size(); ++i) {
     const auto s = start_of.find(i);
     if (s == start_of.end()) break;  // not started: the run ended before
@@ -164,77 +189,53 @@ Rebuilt rebuild(const fs::path& file, const std::string& robot, const task::Plan
         last_cs = c->second;
       }
       const bus::ControlState& m = *last_cs;
-      switch (step.kind) {
-        case task::StepKind::kTrack: {
-          // The planner's sample the law was given (with its derivatives): reference{j} for the
-          // newest j <= k whose pose is the one control_state reports — j = k in lockstep, j < k
-          // in real time when reference{k} came after the pose. None such: an error.
-          const bus::ReferenceSample* used = nullptr;
-          const auto is_used = [&](const bus::ReferenceSample& q) {
-            return q.x == m.ref_x && q.y == m.ref_y && q.theta == m.ref_theta;
-          };
-          bool unrecorded = false;  // some reference{j}, j <= k, is not in the recording
-          if (c != cs.end()) {
-            for (std::uint64_t j = k + 1; j-- > start && k - j < 100;) {
-              const auto rf = ref.find({i, j});
-              if (rf == ref.end()) {
-                unrecorded = true;
-              } else if (is_used(rf->second)) {
-                used = &rf->second;
-                break;
-              }
-            }
-          }
-          const auto rk = ref.find({i, k});
-          if (used == nullptr && rk != ref.end() && c != cs.end() && (strict || !unrecorded)) {
-            const bus::ReferenceSample& q = rk->second;
-            throw std::runtime_error(
-                "recording: period " + std::to_string(k) +
-                ": control_state says the law was given "
-                "the reference (" +
-                std::to_string(m.ref_x) + ", " + std::to_string(m.ref_y) + ", " +
-                std::to_string(m.ref_theta) + "), which is no reference{j <= k} of step " +
-                std::to_string(i + 1) + " (reference{k} is (" + std::to_string(q.x) + ", " +
-                std::to_string(q.y) + ", " + std::to_string(q.theta) +
-                ")): the planner and the controller disagree");
-          }
-          if (used == nullptr && c != cs.end()) {
-            // Real time: the one it used is among those the recorder missed (the first periods
-            // may pass before it listens): the pose and feed-forward control_state reports.
-            missing("the planner's reference the law was given");
-            row.reference.t = m.task_t;
-            row.reference.pose = {m.ref_x, m.ref_y, m.ref_theta};
-            row.reference.feedforward = {m.ref_v, m.ref_omega};
+      if (step.kind != task::StepKind::kTrack) {
+        row.reference = reference_of(m);  // the goal, or the held pose while waiting
+      } else {
+        // The planner's sample the law was given (with its derivatives): reference{j} for the
+        // newest j <= k whose pose is the one control_state reports — j = k in lockstep, j < k
+        // in real time when reference{k} came after the pose.
+        const auto rk = ref.find({i, k});
+        const bus::ReferenceSample* used = nullptr;
+        bool unrecorded = false;  // some reference{j}, j <= k, is not in the recording
+        for (std::uint64_t j = k + 1; c != cs.end() && j-- > start && k - j < 100;) {
+          const auto rf = ref.find({i, j});
+          if (rf == ref.end()) {
+            unrecorded = true;
+          } else if (rf->second.x == m.ref_x && rf->second.y == m.ref_y &&
+                     rf->second.theta == m.ref_theta) {
+            used = &rf->second;
             break;
           }
-          if (used == nullptr) {
-            if (rk == ref.end()) {
-              missing("reference");
-              continue;
-            }
-            used = &rk->second;  // lenient: control_state{k} is missing, reference{k} is not
-          }
-          row.reference = component::from_message(*used);
-          break;
         }
-        case task::StepKind::kPosture:
-        case task::StepKind::kWait:
-          row.reference.t = m.task_t;
-          row.reference.pose = {m.ref_x, m.ref_y, m.ref_theta};
-          row.reference.feedforward = {m.ref_v, m.ref_omega};
-          break;
+        if (used == nullptr && c == cs.end()) {
+          // Lenient, control_state{k} missing (the previous one is used): reference{k} itself.
+          if (rk == ref.end()) {
+            missing("reference");
+            continue;
+          }
+          used = &rk->second;
+        }
+        if (used != nullptr) {
+          row.reference = component::from_message(*used);
+        } else if (rk != ref.end() && (strict || !unrecorded)) {
+          const bus::ReferenceSample& q = rk->second;
+          throw std::runtime_error("recording: period " + std::to_string(k) +
+                                   ": control_state says the law was given "
+                                   "the reference " +
+                                   pose_text(m.ref_x, m.ref_y, m.ref_theta) +
+                                   ", which is no reference{j <= k} of step " +
+                                   std::to_string(i + 1) + " (reference{k} is " +
+                                   pose_text(q.x, q.y, q.theta) +
+                                   "): the planner and the controller disagree");
+        } else {
+          // Real time: the one it used is among those the recorder missed (the first periods
+          // may pass before it listens): the pose and feed-forward control_state reports.
+          missing("the planner's reference the law was given");
+          row.reference = reference_of(m);
+        }
       }
-      last_output.law.command = {m.v_nominal, m.omega_nominal};
-      last_output.law.status = static_cast<control::LawStatus>(m.status);
-      last_output.law.internals.error = {m.e1, m.e2, m.e3};
-      last_output.law.internals.xi = m.xi;
-      last_output.law.internals.phase = m.phase;
-      last_output.command.scaled = {
-          {m.v_scaled, m.omega_scaled}, m.sigma, m.v_saturated, m.omega_saturated};
-      last_output.command.filtered = {m.v_cmd, m.omega_cmd};
-      row.law = last_output.law;
-      row.scaled = last_output.command.scaled;
-      row.sent = last_output.command.filtered;
+      fill_command(m, row);
       r.trace.push_back(row);
     }
     outcome.t_end = static_cast<double>(end + 1) * ts;

@@ -86,7 +86,15 @@ if [[ -n "${WMR_TAMPER_PERIOD:-}" ]]; then
   # WMR_TAMPER_PERIOD of a track step) is refused, naming the period, not reported.
   "$BIN/wmr-run" "$TASK" --from-recording "$WORK/rec.db" --mode lockstep --profile "$PROFILE" \
     "${SIM_SETS[@]}" --json > "$WORK/again.json" 2> "$WORK/again.err" || { cat "$WORK/again.err" >&2; fail_keep "--from-recording failed"; }
-  cmp -s "$WORK/run.json" "$WORK/again.json" || fail_keep "--from-recording reports another JSON"
+  # Every number but the guard's: a live run takes those from the robot's own --report, the
+  # recording only has its last robot_status, which may come after the recorder stopped.
+  /usr/bin/python3 - "$WORK/run.json" "$WORK/again.json" <<'PY' || fail_keep "--from-recording reports another JSON"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+a.pop("guard"); b.pop("guard")
+if a != b:
+    sys.exit("differs: %s" % sorted(k for k in a if a[k] != b.get(k)))
+PY
   cp "$WORK/rec.db" "$WORK/tampered.db"
   sqlite3 "$WORK/tampered.db" "UPDATE \"mario/control_state\" SET ref_x = ref_x + 0.001 WHERE seq = $WMR_TAMPER_PERIOD" \
     || fail "cannot tamper with the recording"

@@ -36,17 +36,24 @@ TOPIC_FILES = {
 
 
 def idl_columns(struct, prefix=""):
-    """The recording's columns of an IDL struct (libs/telemetry's codec): nested structs flattened
-    as `a.b`; sequences, strings and enums TEXT; booleans and integers INTEGER; floats REAL."""
+    """The recording's columns of an IDL struct (libs/telemetry's codec), with the value of a field
+    left at its IDL default: nested structs flattened as `a.b`; sequences ("[]"), strings and
+    enums (the first enumerator) TEXT; booleans and integers INTEGER; floats REAL."""
     out = []
     for m in struct.members:
         name, t = prefix + m.name, m.type
         if t.kind == "struct":
             out += idl_columns(msggen.TYPES[t.name], name + ".")
-        elif t.kind in ("string", "enum", "seq"):
-            out.append((name, "TEXT"))
+        elif t.kind == "seq":
+            out.append((name, "TEXT", "[]"))
+        elif t.kind == "enum":
+            out.append((name, "TEXT", msggen.TYPES[t.name].values[0][2]))
+        elif t.kind == "string":
+            out.append((name, "TEXT", ""))
+        elif t.name in ("float", "double"):
+            out.append((name, "REAL", float(m.default) if m.default is not None else 0.0))
         else:
-            out.append((name, "REAL" if t.name in ("float", "double") else "INTEGER"))
+            out.append((name, "INTEGER", int(m.default) if m.default is not None else 0))
     return out
 
 
@@ -62,7 +69,7 @@ def load_topics():
     return topics
 
 
-TOPICS = load_topics()  # topic: (type, qos, [(column, SQL type)])
+TOPICS = load_topics()  # topic: (type, qos, [(column, SQL type, default)])
 START_NS = 1_800_000_000_000_000_000
 TASK_ID = 4242
 
@@ -186,21 +193,6 @@ def main():
         print(path)
 
 
-def default_of(column, sql_type, type_name):
-    """The recording's value of a field left at its IDL default."""
-    struct = msggen.TYPES[type_name.split("::")[-1]]
-    for part in column.split(".")[:-1]:
-        struct = msggen.TYPES[next(m for m in struct.members if m.name == part).type.name]
-    member = next(m for m in struct.members if m.name == column.split(".")[-1])
-    if member.type.kind == "seq":
-        return "[]"
-    if member.type.kind == "enum":
-        return msggen.TYPES[member.type.name].values[0][2]
-    if member.default is not None:
-        return float(member.default)
-    return {"TEXT": "", "REAL": 0.0}.get(sql_type, 0)
-
-
 def write_part(path, part, data, a, robot, ts, laws):
     if os.path.exists(path):
         os.remove(path)
@@ -227,17 +219,17 @@ def write_part(path, part, data, a, robot, ts, laws):
         if topic in a.drop_table:
             continue
         table = f"{robot}/{topic}"
-        cols = ", ".join(["recv_ns INTEGER"] + [f'"{n}" {t}' for n, t in fields])
+        cols = ", ".join(["recv_ns INTEGER"] + [f'"{n}" {t}' for n, t, _ in fields])
         db.execute(f'CREATE TABLE "{table}"({cols})')
         # Each row: recv_ns, then its fields in IDL order; a field the trace does not give is
         # the IDL default (0, "", the first enumerator, an empty sequence "[]").
-        rows_t = [(recv, *(v.get(n, default_of(n, t, typ)) for n, t in fields))
+        rows_t = [(recv, *(v.get(n, default) for n, _, default in fields))
                   for recv, v in ([] if topic in a.empty_table else data[topic])]
         if rows_t:
             marks = ", ".join("?" * (len(fields) + 1))
             db.executemany(f'INSERT INTO "{table}" VALUES ({marks})', rows_t)
         db.execute("INSERT INTO topics VALUES (?, ?, ?, ?, ?, ?, ?, 0, 0)",
-                   (table, robot, topic, typ, qos, json.dumps([n for n, _ in fields]),
+                   (table, robot, topic, typ, qos, json.dumps([n for n, _, _ in fields]),
                     len(rows_t)))
     db.commit()
     db.close()

@@ -482,6 +482,21 @@ def scratch_members(members, path, out):
     return out
 
 
+def converters(s, to_signature, from_signature, side, o):
+    """The pair of converters of topic type s for one backend."""
+    o.append(to_signature)
+    if has_sequence(s):
+        o.append("  if (!within_bounds(in)) return false;")
+    body = []
+    write(s.members, "in.", "out.", body, "  ", side, [])
+    wrap(body, s, o)
+    o += ["}", from_signature]
+    body = []
+    read(s.members, "in.", "out.", body, "  ", side)
+    wrap(body, s, o)
+    o += ["}", ""]
+
+
 def wrap(body, s, o):
     """A converter body: sequences may allocate, so those converters catch bad_alloc."""
     if has_sequence(s):
@@ -529,17 +544,9 @@ def gen_fastdds(order, idl_files):
          *GET_ENUM,
          "}  // namespace", ""]
     for s in topics:
-        c.append("bool to_fastdds(const %s& in, %s& out) noexcept {" % (s.name, fast_name(s)))
-        if has_sequence(s):
-            c.append("  if (!within_bounds(in)) return false;")
-        body = []
-        write(s.members, "in.", "out.", body, "  ", FastSide, [])
-        wrap(body, s, c)
-        c += ["}", "bool from_fastdds(const %s& in, %s& out) noexcept {" % (fast_name(s), s.name)]
-        body = []
-        read(s.members, "in.", "out.", body, "  ", FastSide)
-        wrap(body, s, c)
-        c += ["}", ""]
+        converters(s, "bool to_fastdds(const %s& in, %s& out) noexcept {" % (s.name, fast_name(s)),
+                   "bool from_fastdds(const %s& in, %s& out) noexcept {" % (fast_name(s), s.name),
+                   FastSide, c)
     c += ["}  // namespace wmr::bus::fastdds", ""]
     return "\n".join(h), "\n".join(c)
 
@@ -596,18 +603,10 @@ def gen_cyclonedds(order, idl_files):
     for s in topics:
         g = c_name(s)
         uses_s = bool(scratch_members(s.members, [], []))
-        c.append("bool to_cyclonedds(const %s& in, %s& out, Scratch<%s>&%s) noexcept {" %
-                 (s.name, g, s.name, " s" if uses_s else ""))
-        if has_sequence(s):
-            c.append("  if (!within_bounds(in)) return false;")
-        body = []
-        write(s.members, "in.", "out.", body, "  ", CycloneSide, [])
-        wrap(body, s, c)
-        c += ["}", "bool from_cyclonedds(const %s& in, %s& out) noexcept {" % (g, s.name)]
-        body = []
-        read(s.members, "in.", "out.", body, "  ", CycloneSide)
-        wrap(body, s, c)
-        c += ["}", ""]
+        converters(s, "bool to_cyclonedds(const %s& in, %s& out, Scratch<%s>&%s) noexcept {"
+                   % (s.name, g, s.name, " s" if uses_s else ""),
+                   "bool from_cyclonedds(const %s& in, %s& out) noexcept {" % (g, s.name),
+                   CycloneSide, c)
     c += ["}  // namespace wmr::bus::cyclonedds", ""]
     return "\n".join(h), "\n".join(c)
 

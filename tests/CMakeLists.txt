@@ -1,7 +1,7 @@
 # Multi-process system tests (label "system"): the six processes of components/ launched by
 # wmr-run (tools/run) and wmr-launch (tools/launch), checked against the in-process simulator.
 # Scripts in system/; each test has its own DDS domain id: wmr-run picks a free one in 150..199,
-# wmr-bench-realtime in 140..149; fixed ones are 200..231 (224-228: serial_realtime;
+# wmr-bench-realtime in 140..149; fixed ones are 200..231 (218-223: security; 224-228: serial_realtime;
 # components/lockstep_check has 120..129,
 # components/robot 130..139 (130 refusals, 131 swap, 132 the bench_realtime smoke of tools/bench,
 # 133 free for hand runs), libs/bus 1..109); each test removes the Fast DDS
@@ -191,4 +191,24 @@ foreach(c IN ITEMS realtime teardown allowlist linkdown dsrestart radio)
   set_tests_properties(system.netns.${c} PROPERTIES LABELS "system;netns" TIMEOUT 180
                                                     SKIP_RETURN_CODE 77)
   math(EXPR d "${d} + 1")
+endforeach()
+
+# DDS Security (docs/SECURITY.md; domains 218-223): the identity files refused by name; secure
+# lockstep runs equal wmr-sim on each vendor and mixed while an unauthenticated intruder listens
+# and publishes NaN wheel commands (it receives nothing, the robot counts nothing); the same
+# intruder on a plain run does reach the robot (the control); an identity without the wheel_cmd
+# permission cannot create the writer, refused by wmr and by each vendor itself.
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(wmr-intruder tools/intruder.cpp)
+target_link_libraries(wmr-intruder PRIVATE wmr_component nlohmann_json::nlohmann_json
+                                           wmr_warnings)
+foreach(c IN ITEMS files:218 lockstep_fastdds:219 lockstep_cyclonedds:220 lockstep_mixed:221
+                   control:222 permission:223)
+  string(REPLACE ":" ";" parts ${c})
+  list(GET parts 0 case)
+  list(GET parts 1 dom)
+  add_test(NAME system.security.${case}
+           COMMAND ${WMR_SYS}/security.sh ${WMR_BIN} ${dom} ${case} ${WMR_TASKS}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(system.security.${case} PROPERTIES LABELS "system;security" TIMEOUT 180)
 endforeach()

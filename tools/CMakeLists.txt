@@ -13,6 +13,7 @@ target_link_libraries(wmr-sim PRIVATE wmr_report wmr_config CLI11::CLI11 yaml-cp
 
 # Launching deployments and distributed runs (wmr launch, wmr run).
 add_subdirectory(launch)
+add_subdirectory(security)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/run/CMakeLists.txt)
   add_subdirectory(run)
 endif()

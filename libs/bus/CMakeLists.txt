@@ -16,6 +16,7 @@ endif()
 find_package(yaml-cpp REQUIRED)
 find_package(tinyxml2 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED)  # DDS Security files are checked before the vendor sees them
 
 # One source of truth: every topic type is an IDL file here.
 file(GLOB WMR_IDL_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/idl/*.idl)
@@ -49,6 +50,7 @@ add_custom_command(
 add_custom_target(wmr_msggen DEPENDS ${WMR_MSGGEN_DIR}/msggen.stamp)
 
 add_library(wmr_bus_common STATIC src/messages.cpp src/participant.cpp src/qos_yaml.cpp
+                                  src/security.cpp
                                   ${WMR_MSGGEN_HEADER})
 add_dependencies(wmr_bus_common wmr_msggen)
 target_include_directories(wmr_bus_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -56,7 +58,8 @@ target_include_directories(wmr_bus_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
                                           INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_compile_definitions(wmr_bus_common PRIVATE WMR_BUS_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 target_link_libraries(wmr_bus_common PUBLIC Threads::Threads
-                                     PRIVATE yaml-cpp tinyxml2::tinyxml2 wmr_warnings)
+                                     PRIVATE yaml-cpp tinyxml2::tinyxml2 OpenSSL::Crypto
+                                             wmr_warnings)
 # yaml_reader.hpp (header-only) from libs/config: one duplicate-key check for every YAML file
 target_include_directories(wmr_bus_common PRIVATE ${PROJECT_SOURCE_DIR}/libs/config/include)
 

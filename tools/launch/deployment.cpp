@@ -126,7 +126,7 @@ class Reader : public config::YamlReader<DeploymentError> {
     if (!root.IsDefined() || root.IsNull()) fail(root, "empty deployment file");
     only_keys(root,
               {"name", "description", "domain", "backend", "grace_s", "env", "hosts",
-               "discovery_server", "components"},
+               "discovery_server", "components", "security"},
               "the deployment");
     Deployment d;
     d.name = root["name"] ? text(root["name"], "name") : default_name;
@@ -134,6 +134,10 @@ class Reader : public config::YamlReader<DeploymentError> {
       d.domain = static_cast<unsigned>(integer(root["domain"], "domain (a DDS domain id)", 0, 232));
     }
     if (root["backend"]) d.backend = backend(root["backend"], "backend");
+    if (root["security"]) {
+      d.security = text(root["security"], "security (a folder of tools/wmr security init)");
+      if (d.security.empty()) fail(root["security"], "security: give the folder, or remove the key");
+    }
     if (root["grace_s"]) {
       double g = 0.0;
       if (!YAML::convert<double>::decode(root["grace_s"], g) || !std::isfinite(g) || g < 0.0 ||
@@ -269,6 +273,7 @@ std::string to_yaml(const Deployment& d) {
     }
     out << YAML::EndSeq;
   }
+  if (!d.security.empty()) out << YAML::Key << "security" << YAML::Value << d.security;
   if (d.discovery_server) {
     out << YAML::Key << "discovery_server" << YAML::Value << YAML::Flow << YAML::BeginMap
         << YAML::Key << "host" << YAML::Value << d.discovery_server->host << YAML::Key << "port"

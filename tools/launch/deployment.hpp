@@ -88,6 +88,9 @@ struct Deployment {
   std::vector<HostSpec> hosts;  ///< empty: one host, this one, on loopback
   std::optional<DiscoveryServerSpec> discovery_server;
   std::vector<ComponentSpec> components;
+  /// DDS Security: the folder of `wmr security init` (relative: to the deployment file's folder,
+  /// resolved by the launcher); every component gets it as $WMR_SECURE. Empty: no security.
+  std::string security;
 
   [[nodiscard]] bool multi_host() const { return !hosts.empty(); }
   /// The host named `name`. @throws DeploymentError listing the hosts if there is none.

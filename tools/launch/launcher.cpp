@@ -117,6 +117,27 @@ std::string find_executable(const ComponentSpec& c, const fs::path& exe_dir) {
 
 namespace {
 
+/// The DDS Security folder every component gets (absolute), or "" for none.
+/// @throws DeploymentError for a missing folder or a discovery server (no identity of its own).
+std::string secure_dir_of(const Deployment& d, const LaunchOptions& o) {
+  fs::path dir = !o.secure_dir.empty() ? fs::path(o.secure_dir) : fs::path(d.security);
+  if (dir.empty()) return "";
+  if (dir.is_relative() && o.secure_dir.empty()) dir = o.deployment_dir / dir;
+  dir = fs::absolute(dir).lexically_normal();
+  std::error_code ec;
+  if (!fs::is_directory(dir / "identities", ec)) {
+    throw DeploymentError("DDS Security folder '" + dir.string() +
+                          "' has no identities: make it with tools/wmr security init " +
+                          dir.string() + " --deployment FILE");
+  }
+  if (d.discovery_server) {
+    throw DeploymentError("deployment " + d.name +
+                          ": DDS Security with a discovery server is not supported (the server "
+                          "has no identity); use peers (remove discovery_server)");
+  }
+  return dir.string();
+}
+
 /// Replaces ${VAR} by the value of VAR in `env` (then the process environment).
 std::string expand(const std::string& s, const std::map<std::string, std::string>& env,
                    const std::string& where) {
@@ -412,6 +433,10 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
       env["WMR_BACKEND"] = it->second;
     }
     for (const auto& [k, v] : spec.env) env[k] = expand(v, env, spec.name + ": env " + k);
+    if (const auto secure = secure_dir_of(d, o); !secure.empty()) {
+      env["WMR_SECURE"] = secure;
+      env["WMR_IDENTITY"] = spec.name;
+    }
     env["WMR_COMPONENT"] = spec.name;
     env["WMR_HOST"] = spec.host.empty() ? "local" : spec.host;
     env["WMR_EXPECT"] = expect;

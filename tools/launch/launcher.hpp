@@ -56,6 +56,10 @@ struct LaunchOptions {
   std::string host;
   /// A multi-host deployment on one machine: host → network namespace it runs in (every host).
   std::map<std::string, std::string> netns_of;
+  /// DDS Security folder of every component (overrides the deployment's `security`, which is
+  /// relative to `deployment_dir`).
+  std::string secure_dir;
+  std::filesystem::path deployment_dir;
 };
 
 /// A DDS domain in [first, last] whose first participant ports (7400 + 250·d + 0, 1, 10..13) are

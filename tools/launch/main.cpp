@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   std::string netns;
   std::string print_dds;
   bool print_firewall = false;
+  std::string secure;
   app.add_option("deployment", file, "deployment file (deploy/deployments/*.yaml)")->required();
   app.add_option("--domain", domain, "DDS domain id of every component (WMR_DOMAIN)")
       ->transform(wmr::config::cli::integer(0, 232));
@@ -49,6 +50,9 @@ int main(int argc, char** argv) {
   app.add_flag("--print-firewall", print_firewall,
                "print the nftables ruleset of --host (DDS ports of the domain open to the hosts "
                "only: nft -f), start nothing");
+  app.add_option("--secure", secure,
+                 "DDS Security for every component: a folder of tools/wmr security init "
+                 "(default: the deployment's 'security')");
   app.add_flag("--check", check, "validate the file and the executables, print it, start nothing");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -70,6 +74,8 @@ int main(int argc, char** argv) {
       o.backend_of[b.substr(0, eq)] = value;
     }
     o.host = host;
+    o.secure_dir = secure;
+    o.deployment_dir = dir;
     if (!netns.empty()) {
       for (const auto& h : d.hosts) o.netns_of[h.name] = netns + "-" + h.name;
     }

@@ -67,6 +67,7 @@ struct Options {
   std::string hosts = "local";          ///< local | netns
   std::string discovery = "peers";      ///< peers | server (Fast DDS discovery server)
   std::vector<std::string> host_rates;  ///< --host-rate HOST=RATE (netns)
+  std::string secure;                   ///< --secure DIR: DDS Security (docs/SECURITY.md)
 };
 
 /// --hosts netns: the three machines of a lab set-up, in network namespaces of this one.
@@ -216,6 +217,7 @@ int run(Options& o) {
   wmr::launch::LaunchOptions lo;
   lo.exe_dir = wmr::launch::self_dir();
   lo.out = stderr;
+  if (!o.secure.empty()) lo.secure_dir = fs::absolute(o.secure).string();
   for (const auto& b : o.backend_of) {
     const auto eq = b.find('=');
     const std::string value = eq == std::string::npos ? "" : b.substr(eq + 1);
@@ -397,6 +399,8 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->transform(wmr::config::cli::integer(0, UINT64_MAX));
   app.add_option("--set", o.sets, "run configuration override key=value (repeatable)");
+  app.add_option("--secure", o.secure,
+                 "DDS Security for every component: a folder of tools/wmr security init");
   app.add_option("--record", o.record, "keep the recording in FILE.db (docs/TELEMETRY.md)");
   app.add_flag("--json", o.json, "print the run as JSON (as wmr sim --json)");
   app.add_option("--from-recording", o.from_recording,

@@ -103,6 +103,14 @@ void add_common_options(CLI::App& app, CommonOptions& o, bool multi_robot) {
   app.add_option("--allow-address", o.allowed_addresses,
                  "an IPv4 address the DDS profile may use besides loopback (repeatable; default "
                  "$WMR_DDS_ALLOW, comma-separated)");
+  o.secure_dir = env_or("WMR_SECURE", "");
+  o.identity = env_or("WMR_IDENTITY", env_or("WMR_COMPONENT", ""));
+  app.add_option("--secure", o.secure_dir,
+                 "DDS Security: the folder of `tools/wmr security init` (default $WMR_SECURE; "
+                 "docs/SECURITY.md)");
+  app.add_option("--identity", o.identity,
+                 "the identity in the --secure folder (default $WMR_IDENTITY, else "
+                 "$WMR_COMPONENT, else the component's name)");
   app.add_option_function<std::string>(
          "--mode",
          [&o](const std::string& s) {
@@ -174,6 +182,10 @@ std::shared_ptr<bus::Participant> make_participant(const CommonOptions& o, std::
   p.dds_profile_file = o.dds_profile;  // empty: the loopback-only default of libs/bus
   p.qos_file = o.qos_file;
   p.allowed_addresses = o.allowed_addresses;
+  if (!o.secure_dir.empty()) {
+    p.secure_dir = o.secure_dir;
+    p.identity = o.identity.empty() ? std::string(name) : o.identity;
+  }
   return bus::make_participant(p);
 }
 

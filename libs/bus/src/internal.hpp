@@ -26,7 +26,13 @@ struct ResolvedOptions {
   std::string participant_profile;
   std::string qos_file;                        ///< path, exists
   std::vector<std::string> allowed_addresses;  ///< beyond loopback (ParticipantOptions)
+  std::optional<SecurityFiles> security;       ///< set: DDS Security with these files
 };
+
+/// Under DDS Security, refuses an endpoint the identity's permissions do not allow, naming them
+/// (bus::check_permitted). $WMR_SECURITY_VENDOR_ONLY=1 skips this check, so that tests can show
+/// that the vendor refuses it too.
+void check_permitted(const ResolvedOptions& o, const std::string& topic, bool publish);
 
 /// Fills the defaults of `options` for `backend` (already resolved).
 /// @throws std::invalid_argument for a bad domain id or a missing file.

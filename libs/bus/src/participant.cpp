@@ -114,6 +114,12 @@ ResolvedOptions resolve_options(const ParticipantOptions& options, const std::st
   }
   require_file(r.dds_profile_file, "DDS profile file");
   require_file(r.qos_file, "QoS profile file");
+  if (!options.secure_dir.empty()) {
+    r.security = security_files(options.secure_dir, options.identity);
+  } else if (!options.identity.empty()) {
+    throw std::invalid_argument("DDS Security identity '" + options.identity +
+                                "' given without a security folder (--secure DIR or $WMR_SECURE)");
+  }
   return r;
 }
 

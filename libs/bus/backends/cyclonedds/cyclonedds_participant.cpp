@@ -1,5 +1,8 @@
 // The Cyclone DDS backend (C API): participant, typed writers and readers over the C types.
+#include <dlfcn.h>
+
 #include <algorithm>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -69,6 +72,44 @@ std::optional<dds_duration_t> ns(const std::optional<std::chrono::nanoseconds>& 
   return static_cast<dds_duration_t>(d->count());
 }
 
+/// Where Debian keeps Cyclone's security plugins: a private folder beside libddsc (found from
+/// libddsc's own location); elsewhere the plugins' plain names, for the loader's search path.
+std::string plugin_path(const char* name) {
+  Dl_info info{};
+  if (::dladdr(reinterpret_cast<void*>(&dds_create_participant), &info) != 0 &&
+      info.dli_fname != nullptr) {
+    const auto dir = std::filesystem::path(info.dli_fname).parent_path();
+    for (const auto& candidate : {dir / "libddsc0debian", dir}) {
+      const auto file = candidate / ("lib" + std::string(name) + ".so");
+      std::error_code ec;
+      if (std::filesystem::exists(file, ec)) return file.string();
+    }
+  }
+  return name;
+}
+
+/// The builtin plugins of the DDS Security specification, as Cyclone names their properties.
+void add_security_properties(const SecurityFiles& f, dds_qos_t* qos) {
+  const auto set = [qos](const char* name, const std::string& value) {
+    dds_qset_prop(qos, name, value.c_str());
+  };
+  set("dds.sec.auth.library.path", plugin_path("dds_security_auth"));
+  set("dds.sec.auth.library.init", "init_authentication");
+  set("dds.sec.auth.library.finalize", "finalize_authentication");
+  set("dds.sec.auth.identity_ca", "file:" + f.identity_ca);
+  set("dds.sec.auth.identity_certificate", "file:" + f.certificate);
+  set("dds.sec.auth.private_key", "file:" + f.private_key);
+  set("dds.sec.access.library.path", plugin_path("dds_security_ac"));
+  set("dds.sec.access.library.init", "init_access_control");
+  set("dds.sec.access.library.finalize", "finalize_access_control");
+  set("dds.sec.access.permissions_ca", "file:" + f.permissions_ca);
+  set("dds.sec.access.governance", "file:" + f.governance);
+  set("dds.sec.access.permissions", "file:" + f.permissions);
+  set("dds.sec.crypto.library.path", plugin_path("dds_security_crypto"));
+  set("dds.sec.crypto.library.init", "init_crypto");
+  set("dds.sec.crypto.library.finalize", "finalize_crypto");
+}
+
 }  // namespace
 
 dds_qos_t* make_qos(const internal::QosProfile& p) {
@@ -112,12 +153,17 @@ class CycloneParticipant final : public Participant {
     DomainRegistry::instance().acquire(o.domain_id, xml, o.dds_profile_file);
     dds_qos_t* qos = dds_create_qos();
     dds_qset_entity_name(qos, o.name.c_str());
+    if (o.security) add_security_properties(*o.security, qos);
     participant_ = dds_create_participant(o.domain_id, qos, nullptr);
     dds_delete_qos(qos);
     if (participant_ < 0) {
       DomainRegistry::instance().release(o.domain_id);
-      throw std::runtime_error("Cyclone DDS: cannot create a participant on domain " +
-                               std::to_string(o.domain_id) + ": " + rc_text(participant_));
+      throw std::runtime_error(
+          "Cyclone DDS: cannot create a participant on domain " + std::to_string(o.domain_id) +
+          ": " + rc_text(participant_) +
+          (o.security ? " (DDS Security identity '" + o.security->certificate +
+                            "': the security plugins refused it; their log is above)"
+                      : std::string()));
     }
     dds_listener_t* l = dds_create_listener(this);
     dds_lset_data_available(l, &CycloneParticipant::on_builtin);
@@ -503,6 +549,7 @@ class CycloneReader final : public detail::ReaderBackend {
 
 std::unique_ptr<detail::WriterBackend> CycloneParticipant::create_writer(
     const detail::EndpointSpec& spec) {
+  internal::check_permitted(options_, spec.topic, /*publish=*/true);
   auto self = std::static_pointer_cast<CycloneParticipant>(shared_from_this());
   return dispatch(spec.kind, [&]<class T>() -> std::unique_ptr<detail::WriterBackend> {
     return std::make_unique<CycloneWriter<T>>(self, spec);
@@ -511,6 +558,7 @@ std::unique_ptr<detail::WriterBackend> CycloneParticipant::create_writer(
 
 std::unique_ptr<detail::ReaderBackend> CycloneParticipant::create_reader(
     const detail::EndpointSpec& spec) {
+  internal::check_permitted(options_, spec.topic, /*publish=*/false);
   auto self = std::static_pointer_cast<CycloneParticipant>(shared_from_this());
   return dispatch(spec.kind, [&]<class T>() -> std::unique_ptr<detail::ReaderBackend> {
     return std::make_unique<CycloneReader<T>>(self, spec);

@@ -58,6 +58,23 @@ std::pair<std::vector<std::string>, std::string> participant_profiles(const std:
   return {names, fallback};
 }
 
+/// The builtin plugins of the DDS Security specification, as Fast DDS names their properties.
+void add_security_properties(const SecurityFiles& f, dds::DomainParticipantQos& qos) {
+  auto& props = qos.properties().properties();
+  const auto set = [&props](const std::string& name, const std::string& value) {
+    props.emplace_back(name, value);
+  };
+  set("dds.sec.auth.plugin", "builtin.PKI-DH");
+  set("dds.sec.auth.builtin.PKI-DH.identity_ca", "file://" + f.identity_ca);
+  set("dds.sec.auth.builtin.PKI-DH.identity_certificate", "file://" + f.certificate);
+  set("dds.sec.auth.builtin.PKI-DH.private_key", "file://" + f.private_key);
+  set("dds.sec.access.plugin", "builtin.Access-Permissions");
+  set("dds.sec.access.builtin.Access-Permissions.permissions_ca", "file://" + f.permissions_ca);
+  set("dds.sec.access.builtin.Access-Permissions.governance", "file://" + f.governance);
+  set("dds.sec.access.builtin.Access-Permissions.permissions", "file://" + f.permissions);
+  set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 class FastParticipant final : public Participant, private dds::DomainParticipantListener {
  public:
   FastParticipant(const internal::ResolvedOptions& o, const ParticipantQosHook& hook)
@@ -79,6 +96,7 @@ class FastParticipant final : public Participant, private dds::DomainParticipant
                                   o.dds_profile_file + "': known: " + internal::join(names));
     }
     options_.participant_profile = profile;
+    if (o.security) add_security_properties(*o.security, qos);
     if (hook) hook(qos);
     internal::enforce_addresses(
         address_violations(qos, internal::AddressPolicy::for_this_machine(o.allowed_addresses)),
@@ -93,8 +111,12 @@ class FastParticipant final : public Participant, private dds::DomainParticipant
     participant_ = factory->create_participant(static_cast<dds::DomainId_t>(o.domain_id), qos, this,
                                                dds::StatusMask::none());
     if (participant_ == nullptr) {
-      throw std::runtime_error("Fast DDS: cannot create a participant on domain " +
-                               std::to_string(o.domain_id) + " with profile '" + profile + "'");
+      throw std::runtime_error(
+          "Fast DDS: cannot create a participant on domain " + std::to_string(o.domain_id) +
+          " with profile '" + profile + "'" +
+          (o.security ? " and the DDS Security identity '" + o.security->certificate +
+                            "' (the security plugins refused it; their log is above)"
+                      : std::string()));
     }
     publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
@@ -444,6 +466,7 @@ class FastReader final : public detail::ReaderBackend, private dds::DataReaderLi
 
 std::unique_ptr<detail::WriterBackend> FastParticipant::create_writer(
     const detail::EndpointSpec& spec) {
+  internal::check_permitted(options_, spec.topic, /*publish=*/true);
   auto self = std::static_pointer_cast<FastParticipant>(shared_from_this());
   return dispatch(spec.kind, [&]<class T>() -> std::unique_ptr<detail::WriterBackend> {
     return std::make_unique<FastWriter<T>>(self, spec);
@@ -452,6 +475,7 @@ std::unique_ptr<detail::WriterBackend> FastParticipant::create_writer(
 
 std::unique_ptr<detail::ReaderBackend> FastParticipant::create_reader(
     const detail::EndpointSpec& spec) {
+  internal::check_permitted(options_, spec.topic, /*publish=*/false);
   auto self = std::static_pointer_cast<FastParticipant>(shared_from_this());
   return dispatch(spec.kind, [&]<class T>() -> std::unique_ptr<detail::ReaderBackend> {
     return std::make_unique<FastReader<T>>(self, spec);

@@ -51,6 +51,12 @@ struct CommonOptions {
   /// The participant's name in discovery: $WMR_COMPONENT@$WMR_HOST when the launcher started
   /// it (the supervisor waits for these names), else wmr-<component>.
   std::string participant_name;
+  /// --secure DIR (default $WMR_SECURE): DDS Security with the identities `wmr security init`
+  /// made there (docs/SECURITY.md). Empty: no security.
+  std::string secure_dir;
+  /// --identity NAME (default $WMR_IDENTITY, else $WMR_COMPONENT, else the component's kind):
+  /// the identity in secure_dir this process authenticates as.
+  std::string identity;
   Mode mode = Mode::kLockstep;
   std::string profile = "ideal";
   std::uint64_t seed = 1;

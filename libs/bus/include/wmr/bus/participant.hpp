@@ -46,7 +46,47 @@ struct ParticipantOptions {
   /// IPv4 addresses the profile may use besides loopback: a multi-host deployment's hosts
   /// (the launcher passes them in WMR_DDS_ALLOW). Empty: loopback only.
   std::vector<std::string> allowed_addresses;
+  /// DDS Security (docs/SECURITY.md): the folder `wmr security init` made. Empty: no security
+  /// (the participant then neither sees nor is seen by secure ones).
+  std::string secure_dir;
+  /// The identity in `secure_dir` this participant authenticates as: its certificate, key and
+  /// permissions are `secure_dir`/identities/<identity>/. Required when secure_dir is set.
+  std::string identity;
 };
+
+/// The files of one DDS Security identity (absolute paths, each checked to exist).
+struct SecurityFiles {
+  std::string identity_ca;     ///< the CA that signs identities (ca.cert.pem)
+  std::string certificate;     ///< identities/<id>/cert.pem
+  std::string private_key;     ///< identities/<id>/key.pem
+  std::string permissions_ca;  ///< the CA that signs governance and permissions (ca.cert.pem)
+  std::string governance;      ///< governance.p7s (signed)
+  std::string permissions;     ///< identities/<id>/permissions.p7s (signed)
+  std::string identity;        ///< the identity's name
+  /// The topic expressions (fnmatch) its permissions allow it to publish and to subscribe to,
+  /// read from the verified permissions document.
+  std::vector<std::string> publish;
+  std::vector<std::string> subscribe;
+};
+
+/// The files of `identity` in `dir`.
+/// @throws std::invalid_argument naming the first missing file (or a bad identity name) and how
+///         to make it (tools/wmr security init DIR).
+///         Then verify_security_files().
+SecurityFiles security_files(const std::string& dir, const std::string& identity);
+
+/// Checks what the vendors would refuse with a poor message or none: the certificate chains to
+/// the identity CA and is within its validity, the key is the certificate's, governance and
+/// permissions verify against the permissions CA (not changed after signing), and the
+/// permissions hold a grant, valid now, for the certificate's subject.
+/// Fills f.publish and f.subscribe from the verified permissions.
+/// @throws std::invalid_argument naming the file and what is wrong with it.
+void verify_security_files(SecurityFiles& f);
+
+/// Under DDS Security, whether `f`'s permissions allow it to publish (or subscribe to) `topic`.
+/// @throws std::invalid_argument naming the identity, the topic and the permissions file when
+///         they do not (before the vendor refuses it with a poorer message or none).
+void check_permitted(const SecurityFiles& f, const std::string& topic, bool publish);
 
 /// The backends compiled into this build, e.g. {"fastdds", "cyclonedds"}.
 std::vector<std::string> available_backends();

@@ -36,6 +36,21 @@ inline constexpr std::string_view kClock = "clock";
 inline constexpr std::string_view kRobotStatus = "robot_status";
 }  // namespace topics
 
+/// The kinds of DDS Security identity (docs/SECURITY.md): a component's kind is its executable's
+/// name without "wmr-"; the tools have their own. Permissions are generated per kind from the
+/// `publishers` column of kTopicTable; every identity may subscribe to every topic.
+namespace kinds {
+inline constexpr std::string_view kRobot = "robot";
+inline constexpr std::string_view kOdometry = "odometry";
+inline constexpr std::string_view kPlanner = "planner";
+inline constexpr std::string_view kController = "controller";
+inline constexpr std::string_view kSupervisor = "supervisor";
+inline constexpr std::string_view kRecorder = "recorder";  ///< subscribes only
+inline constexpr std::string_view kReplay = "replay";      ///< publishes only what the recorder kept
+inline constexpr std::string_view kEstop = "estop";        ///< the emergency stop tool
+inline constexpr std::string_view kMonitor = "monitor";    ///< live tools, subscribe only
+}  // namespace kinds
+
 /// One row of the topic table.
 struct TopicInfo {
   std::string_view suffix;   ///< e.g. "wheel_cmd"
@@ -45,20 +60,25 @@ struct TopicInfo {
   /// instead (component::Context::qos). False for task, task_status and robot_status, which keep
   /// their profile in both modes.
   bool per_period;
+  /// The kinds of identity that may publish it under DDS Security (kinds::; "" = none). Replay
+  /// may besides publish every topic that does not command the robot (wheel_cmd, task, clock).
+  std::array<std::string_view, 2> publishers;
 };
 
 /// Every topic of the system, with its type and profile (the table of ARCHITECTURE.md).
 inline constexpr std::array<TopicInfo, 10> kTopicTable{{
-    {topics::kWheelCmd, MessageKind::kWheelCommand, qos::kRadio, true},
-    {topics::kEncoders, MessageKind::kEncoderSample, qos::kRadio, true},
-    {topics::kGroundTruth, MessageKind::kGroundTruth, qos::kTelemetry, true},
-    {topics::kPose, MessageKind::kPose, qos::kState, true},
-    {topics::kReference, MessageKind::kReferenceSample, qos::kState, true},
-    {topics::kControlState, MessageKind::kControlState, qos::kTelemetry, true},
-    {topics::kTask, MessageKind::kTask, qos::kCommand, false},
-    {topics::kTaskStatus, MessageKind::kTaskStatus, qos::kCommand, false},
-    {topics::kClock, MessageKind::kClock, qos::kCommand, true},
-    {topics::kRobotStatus, MessageKind::kRobotStatus, qos::kState, false},
+    {topics::kWheelCmd, MessageKind::kWheelCommand, qos::kRadio, true, {kinds::kController, ""}},
+    {topics::kEncoders, MessageKind::kEncoderSample, qos::kRadio, true, {kinds::kRobot, ""}},
+    {topics::kGroundTruth, MessageKind::kGroundTruth, qos::kTelemetry, true, {kinds::kRobot, ""}},
+    {topics::kPose, MessageKind::kPose, qos::kState, true, {kinds::kOdometry, ""}},
+    {topics::kReference, MessageKind::kReferenceSample, qos::kState, true, {kinds::kPlanner, ""}},
+    {topics::kControlState, MessageKind::kControlState, qos::kTelemetry, true,
+     {kinds::kController, ""}},
+    {topics::kTask, MessageKind::kTask, qos::kCommand, false, {kinds::kSupervisor, ""}},
+    {topics::kTaskStatus, MessageKind::kTaskStatus, qos::kCommand, false,
+     {kinds::kController, kinds::kSupervisor}},
+    {topics::kClock, MessageKind::kClock, qos::kCommand, true, {kinds::kRobot, ""}},
+    {topics::kRobotStatus, MessageKind::kRobotStatus, qos::kState, false, {kinds::kRobot, ""}},
 }};
 
 /// True for 1..kRobotNameMax characters of [A-Za-z0-9_], starting with a letter.

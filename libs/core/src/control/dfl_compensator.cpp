@@ -2,13 +2,9 @@
 
 #include <cmath>
 
-namespace wmr::control {
+#include "wmr/control/tracking_error.hpp"
 
-namespace {
-double sign_of(double x) {
-  return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0);
-}
-}  // namespace
+namespace wmr::control {
 
 void DflCompensator::reset(double xi0_mps) {
   xi_ = xi0_mps;

@@ -1,5 +1,5 @@
 #pragma once
-/// @file The state tracking error e of (5.5), shared by the laws built on it.
+/// @file The state tracking error e of (5.5), and the small functions the laws share.
 
 #include <array>
 
@@ -20,6 +20,11 @@ inline std::array<double, 3> tracking_error(const Pose2& pose, const Pose2& desi
 /// sin(x)/x, continuous at 0.
 inline double sinc(double x) {
   return std::abs(x) < 1e-4 ? 1.0 - x * x / 6.0 : std::sin(x) / x;
+}
+
+/// sign(x): −1, 0 or +1 (0 for 0 and NaN).
+inline double sign_of(double x) {
+  return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0);
 }
 
 }  // namespace wmr::control

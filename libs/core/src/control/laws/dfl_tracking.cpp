@@ -3,13 +3,9 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace wmr::control {
+#include "wmr/control/tracking_error.hpp"
 
-namespace {
-double sign_of(double x) {
-  return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0);
-}
-}  // namespace
+namespace wmr::control {
 
 void DflTrackingParams::validate() const {
   if (!(kp1 > 0.0)) throw_bad_param("dfl", "kp1", kp1, "kp1 > 0 (5.18)");

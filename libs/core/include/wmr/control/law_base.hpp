@@ -4,11 +4,14 @@
 /// step() (not reset → kNotReset, bad input → kInvalidInput, both with a zero command) before the
 /// law's own computation. A law derives from LawBase<Law, LawParams>, declares
 /// `static constexpr std::string_view kName` and `static constexpr LawKind kKind`, and overrides
-/// on_step() (and on_reset() if it keeps a state). What each law computes stays in its own file.
+/// on_step() (and on_reset() if it keeps a state). Its Params declares fields() with each field's
+/// Rule (wmr/control/params.hpp, included here), and validate() only for conditions beyond those
+/// rules. What each law computes stays in its own file.
 
 #include <string_view>
 
 #include "wmr/control/control_law.hpp"
+#include "wmr/control/params.hpp"
 
 namespace wmr::control {
 
@@ -17,9 +20,10 @@ class LawBase : public ControlLaw {
  public:
   using Params = LawParams;
 
-  /// @throws std::invalid_argument if `params` is invalid (Params::validate(), naming the value
+  /// @throws std::invalid_argument if `params` is invalid (validate_params(), naming the value
   ///         and the rule it breaks).
-  explicit LawBase(const Params& params = {}) : params_(validated(params)) {}
+  explicit LawBase(const Params& params = {})
+      : params_((validate_params(Law::kName, params), params)) {}
 
   [[nodiscard]] std::string_view name() const final { return Law::kName; }
   [[nodiscard]] LawKind kind() const final { return Law::kKind; }
@@ -47,11 +51,6 @@ class LawBase : public ControlLaw {
   virtual LawOutput on_step(const LawInput& in) noexcept = 0;
 
  private:
-  static Params validated(const Params& params) {
-    params.validate();
-    return params;
-  }
-
   Params params_;
   bool ready_ = false;
 };

@@ -28,11 +28,7 @@ std::string describe_start(const Pose2& e) {
 }  // namespace
 
 void DflPostureParams::validate() const {
-  for (const auto& f : fields()) {
-    if (f.member == &DflPostureParams::refuse_wrong_approach) continue;  // a flag, checked below
-    const double value = this->*(f.member);
-    if (!(value > 0.0)) throw_bad_param(kLaw, f.name, value, std::string(f.name) + " > 0");
-  }
+  check_fields(kLaw, *this);
   const double d1 = kd1 * kd1 - 4.0 * kp1;
   const double d2 = kd2 * kd2 - 4.0 * kp2;
   if (!(d1 > 0.0)) {
@@ -53,9 +49,6 @@ void DflPostureParams::validate() const {
     throw_bad_param(kLaw, "kd2", kd2,
                     "kd2 - kd1 = " + num(kd2 - kd1) + " > 2 sqrt(kd2^2 - 4 kp2) = " + num(bound) +
                         " (6.14: the y roots faster than the x roots)");
-  }
-  if (refuse_wrong_approach != 0.0 && refuse_wrong_approach != 1.0) {
-    throw_bad_param(kLaw, "refuse_wrong_approach", refuse_wrong_approach, "0 or 1");
   }
 }
 

@@ -7,18 +7,6 @@
 
 namespace wmr::control {
 
-void DflTrackingParams::validate() const {
-  if (!(kp1 > 0.0)) throw_bad_param("dfl", "kp1", kp1, "kp1 > 0 (5.18)");
-  if (!(kp2 > 0.0)) throw_bad_param("dfl", "kp2", kp2, "kp2 > 0 (5.18)");
-  if (!(kd1 > 0.0)) throw_bad_param("dfl", "kd1", kd1, "kd1 > 0 (5.18)");
-  if (!(kd2 > 0.0)) throw_bad_param("dfl", "kd2", kd2, "kd2 > 0 (5.18)");
-  if (!(xi_min_mps > 0.0 && std::isfinite(xi_min_mps)))
-    throw_bad_param("dfl", "xi_min_mps", xi_min_mps,
-                    "a finite xi_min_mps > 0, the xi reset threshold (Sec. 5.4)");
-  if (!(use_odometry_velocity == 0.0 || use_odometry_velocity == 1.0))
-    throw_bad_param("dfl", "use_odometry_velocity", use_odometry_velocity, "0 or 1");
-}
-
 DflTracking::DflTracking(const Params& params)
     : LawBase(params),
       compensator_({DflStep::kEuler, DflThreshold::kReset, this->params().xi_min_mps}) {}

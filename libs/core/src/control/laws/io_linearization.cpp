@@ -4,13 +4,6 @@
 
 namespace wmr::control {
 
-void IoLinearizationParams::validate() const {
-  if (!(std::isfinite(b_m) && b_m != 0.0))
-    throw_bad_param("io_linearization", "b_m", b_m, "a finite b_m != 0 (Sec. 3.3)");
-  if (!(k1 > 0.0)) throw_bad_param("io_linearization", "k1", k1, "k1 > 0");
-  if (!(k2 > 0.0)) throw_bad_param("io_linearization", "k2", k2, "k2 > 0");
-}
-
 LawOutput IoLinearization::on_step(const LawInput& in) noexcept {
   const double b = params().b_m;
   const Pose2& qd = in.reference.pose;

@@ -6,11 +6,6 @@
 
 namespace wmr::control {
 
-void LinearTrackingParams::validate() const {
-  if (!(zeta > 0.0 && zeta < 1.0)) throw_bad_param("linear", "zeta", zeta, "0 < zeta < 1 (5.9)");
-  if (!(b > 0.0)) throw_bad_param("linear", "b", b, "b > 0 (5.9)");
-}
-
 LawOutput LinearTracking::on_step(const LawInput& in) noexcept {
   const Twist2& ff = in.reference.feedforward;
   const double vd = ff.v;

@@ -6,12 +6,6 @@
 
 namespace wmr::control {
 
-void NonlinearTrackingParams::validate() const {
-  if (!(zeta > 0.0 && zeta < 1.0))
-    throw_bad_param("nonlinear", "zeta", zeta, "0 < zeta < 1 (5.12)");
-  if (!(b > 0.0)) throw_bad_param("nonlinear", "b", b, "b > 0 (5.12)");
-}
-
 Twist2 nonlinear_tracking_command(const std::array<double, 3>& e, const Twist2& feedforward,
                                   double k1, double k2bar, double k3) {
   const double vd = feedforward.v;

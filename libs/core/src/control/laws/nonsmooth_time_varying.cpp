@@ -3,19 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <string>
 
 namespace wmr::control {
-
-void NonsmoothTimeVaryingParams::validate() const {
-  for (const auto& f : fields()) {
-    const double value = this->*(f.member);
-    if (!(value > 0.0)) {
-      throw_bad_param(NonsmoothTimeVarying::kName, f.name, value,
-                      std::string(f.name) + " > 0 (6.4)-(6.9)");
-    }
-  }
-}
 
 double nonsmooth_sampled_gain(const kinematics::ChainedState& z_h,
                               const NonsmoothTimeVaryingParams& p) {

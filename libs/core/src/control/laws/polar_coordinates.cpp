@@ -6,20 +6,6 @@
 
 namespace wmr::control {
 
-void PolarCoordinatesParams::validate() const {
-  if (!(k1 > 0.0)) throw_bad_param(PolarCoordinates::kName, "k1", k1, "k1 > 0 (Theorem 6.3)");
-  if (!(k2 > 0.0)) throw_bad_param(PolarCoordinates::kName, "k2", k2, "k2 > 0 (Theorem 6.3)");
-  if (!(k3 > 0.0)) {
-    throw_bad_param(PolarCoordinates::kName, "k3", k3,
-                    "k3 > 0, else V = (rho^2 + gamma^2 + k3 delta^2)/2 is no Lyapunov function "
-                    "(Theorem 6.3)");
-  }
-  if (!(rho_min_m > 0.0)) {
-    throw_bad_param(PolarCoordinates::kName, "rho_min_m", rho_min_m,
-                    "rho_min_m > 0: the angles of (6.10) are undefined at rho = 0");
-  }
-}
-
 PolarCoordinates::PolarCoordinates(const Params& params)
     : LawBase(params), polar_(this->params().rho_min_m) {}
 

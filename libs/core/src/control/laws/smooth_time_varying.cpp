@@ -1,22 +1,11 @@
 #include "wmr/control/laws/smooth_time_varying.hpp"
 
 #include <cmath>
-#include <string>
 
 #include "wmr/control/laws/nonlinear_tracking.hpp"
 #include "wmr/control/tracking_error.hpp"
 
 namespace wmr::control {
-
-void SmoothTimeVaryingParams::validate() const {
-  for (const auto& f : fields()) {
-    const double value = this->*(f.member);
-    if (!(value > 0.0)) {
-      throw_bad_param(SmoothTimeVarying::kName, f.name, value,
-                      std::string(f.name) + " > 0 (6.1)-(6.3)");
-    }
-  }
-}
 
 double heating_function(double e2, double t, double k5) {
   return std::tanh(0.5 * k5 * e2) * std::sin(t);

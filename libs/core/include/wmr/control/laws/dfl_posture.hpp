@@ -55,7 +55,6 @@
 
 #include "wmr/control/dfl_compensator.hpp"
 #include "wmr/control/law_base.hpp"
-#include "wmr/control/params.hpp"
 
 namespace wmr::control {
 
@@ -91,10 +90,10 @@ struct DflPostureParams {
               "the creep test looks this far ahead: |y| >= xi_min / (kp2 creep_horizon_s) is "
               "corrected at any period"},
              {"refuse_wrong_approach", &DflPostureParams::refuse_wrong_approach, "0/1",
-              "1: refuse an xi(0) with which x changes sign and theta -> pi"}}};
+              "1: refuse an xi(0) with which x changes sign and theta -> pi", Rule::kFlag}}};
   }
-  /// @throws std::invalid_argument unless the gains are > 0 and satisfy (6.13)–(6.14), the
-  ///         tolerances, xi0_mps and creep_horizon_s are > 0 and refuse_wrong_approach is 0 or 1.
+  /// @throws std::invalid_argument for a field that breaks its rule (check_fields()) or gains
+  ///         that break (6.13)–(6.14).
   void validate() const;
 };
 

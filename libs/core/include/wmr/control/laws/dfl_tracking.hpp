@@ -29,7 +29,6 @@
 
 #include "wmr/control/dfl_compensator.hpp"
 #include "wmr/control/law_base.hpp"
-#include "wmr/control/params.hpp"
 
 namespace wmr::control {
 
@@ -49,11 +48,8 @@ struct DflTrackingParams {
              {"xi_min_mps", &DflTrackingParams::xi_min_mps, "m/s",
               "|xi| below this is reset to +-xi_min (Sec. 5.4), > 0"},
              {"use_odometry_velocity", &DflTrackingParams::use_odometry_velocity, "-",
-              "1: xdot, ydot from the odometric v instead of xi (5.16); 0 or 1"}}};
+              "1: xdot, ydot from the odometric v instead of xi (5.16); 0 or 1", Rule::kFlag}}};
   }
-  /// @throws std::invalid_argument unless all gains and xi_min_mps are > 0 and
-  ///         use_odometry_velocity is 0 or 1.
-  void validate() const;
 };
 
 class DflTracking final : public LawBase<DflTracking, DflTrackingParams> {

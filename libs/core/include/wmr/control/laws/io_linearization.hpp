@@ -24,7 +24,6 @@
 #include <string_view>
 
 #include "wmr/control/law_base.hpp"
-#include "wmr/control/params.hpp"
 
 namespace wmr::control {
 
@@ -35,12 +34,11 @@ struct IoLinearizationParams {
 
   static constexpr std::array<Field<IoLinearizationParams>, 3> fields() {
     return {{{"b_m", &IoLinearizationParams::b_m, "m",
-              "offset b != 0 of point B along the axis (Sec. 3.3); sign(b) = sign(v_d)"},
+              "offset b != 0 of point B along the axis (Sec. 3.3); sign(b) = sign(v_d)",
+              Rule::kNonZero},
              {"k1", &IoLinearizationParams::k1, "1/s", "gain > 0 on the x error of point B"},
              {"k2", &IoLinearizationParams::k2, "1/s", "gain > 0 on the y error of point B"}}};
   }
-  /// @throws std::invalid_argument unless b_m is finite and non-zero and k1, k2 > 0.
-  void validate() const;
 };
 
 class IoLinearization final : public LawBase<IoLinearization, IoLinearizationParams> {

@@ -17,7 +17,6 @@
 #include <string_view>
 
 #include "wmr/control/law_base.hpp"
-#include "wmr/control/params.hpp"
 
 namespace wmr::control {
 
@@ -26,11 +25,10 @@ struct LinearTrackingParams {
   double b = 10.0;    ///< b > 0, 1/m²: gain-scheduling factor of (5.9)
 
   static constexpr std::array<Field<LinearTrackingParams>, 2> fields() {
-    return {{{"zeta", &LinearTrackingParams::zeta, "-", "damping ζ in (0,1) of k1 = k3 (5.9)"},
+    return {{{"zeta", &LinearTrackingParams::zeta, "-", "damping ζ in (0,1) of k1 = k3 (5.9)",
+              Rule::kFraction},
              {"b", &LinearTrackingParams::b, "1/m^2", "gain factor b > 0; k2 = b |v_d| (5.9)"}}};
   }
-  /// @throws std::invalid_argument unless 0 < ζ < 1 and b > 0.
-  void validate() const;
 };
 
 class LinearTracking final : public LawBase<LinearTracking, LinearTrackingParams> {

@@ -13,7 +13,6 @@
 #include <string_view>
 
 #include "wmr/control/law_base.hpp"
-#include "wmr/control/params.hpp"
 
 namespace wmr::control {
 
@@ -22,11 +21,10 @@ struct NonlinearTrackingParams {
   double b = 10.0;    ///< b > 0, 1/m²: scheduling factor and k̄2
 
   static constexpr std::array<Field<NonlinearTrackingParams>, 2> fields() {
-    return {{{"zeta", &NonlinearTrackingParams::zeta, "-", "damping ζ in (0,1) of k1 = k3 (5.12)"},
+    return {{{"zeta", &NonlinearTrackingParams::zeta, "-", "damping ζ in (0,1) of k1 = k3 (5.12)",
+              Rule::kFraction},
              {"b", &NonlinearTrackingParams::b, "1/m^2", "gain factor b > 0; k̄2 = b (5.12)"}}};
   }
-  /// @throws std::invalid_argument unless 0 < ζ < 1 and b > 0.
-  void validate() const;
 };
 
 /// The command (5.12) for given error and gains; also used by the smooth time-varying law (6.1).

@@ -32,7 +32,6 @@
 #include <string_view>
 
 #include "wmr/control/law_base.hpp"
-#include "wmr/control/params.hpp"
 #include "wmr/kinematics/chained_form.hpp"
 
 namespace wmr::control {
@@ -53,8 +52,6 @@ struct NonsmoothTimeVaryingParams {
              {"lambda3", &NonsmoothTimeVaryingParams::lambda3, "1/s",
               "lambda3 > 0, rate of z3 -> 0 (6.8)"}}};
   }
-  /// @throws std::invalid_argument unless every parameter is > 0.
-  void validate() const;
 };
 
 /// k(z(t_h)) of (6.6), rad/s.

@@ -29,7 +29,6 @@
 #include <string_view>
 
 #include "wmr/control/law_base.hpp"
-#include "wmr/control/params.hpp"
 #include "wmr/kinematics/polar.hpp"
 
 namespace wmr::control {
@@ -48,8 +47,6 @@ struct PolarCoordinatesParams {
              {"rho_min_m", &PolarCoordinatesParams::rho_min_m, "m",
               "below this distance the goal bearing is retained and v = 0 (Sec. 6.3)"}}};
   }
-  /// @throws std::invalid_argument unless k1, k2, k3, rho_min_m > 0.
-  void validate() const;
 };
 
 class PolarCoordinates final : public LawBase<PolarCoordinates, PolarCoordinatesParams> {

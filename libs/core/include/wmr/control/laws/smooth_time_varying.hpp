@@ -32,7 +32,6 @@
 #include <string_view>
 
 #include "wmr/control/law_base.hpp"
-#include "wmr/control/params.hpp"
 
 namespace wmr::control {
 
@@ -51,8 +50,6 @@ struct SmoothTimeVaryingParams {
              {"k5", &SmoothTimeVaryingParams::k5, "1/m",
               "slope k5 > 0 of the heating function g (6.3)"}}};
   }
-  /// @throws std::invalid_argument unless every gain is > 0.
-  void validate() const;
 };
 
 /// The heating function (6.3), g = tanh(k5 e2 / 2) sin t, in m/s; finite for every finite input.

@@ -73,11 +73,6 @@ std::optional<DflForbiddenXi0> dfl_forbidden_xi0(const DflPostureParams& p, cons
   return DflForbiddenXi0{xi0, std::log(e) / (r.fast - r.slow)};
 }
 
-DflPosture::DflPosture(const Params& params)
-    : LawBase(params),
-      compensator_({DflStep::kVelocityChain, DflThreshold::kCreep, this->params().xi_min_mps,
-                    this->params().creep_horizon_s}) {}
-
 void DflPosture::on_reset(const LawStart& start) {
   const auto& p = params();
   hold_ = false;

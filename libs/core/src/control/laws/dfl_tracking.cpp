@@ -7,10 +7,6 @@
 
 namespace wmr::control {
 
-DflTracking::DflTracking(const Params& params)
-    : LawBase(params),
-      compensator_({DflStep::kEuler, DflThreshold::kReset, this->params().xi_min_mps}) {}
-
 void DflTracking::on_reset(const LawStart& start) {
   const double xi0 = start.xi0.value_or(start.reference.feedforward.v);
   if (!std::isfinite(xi0)) {

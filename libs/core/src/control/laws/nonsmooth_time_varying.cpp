@@ -14,11 +14,6 @@ double nonsmooth_sampled_gain(const kinematics::ChainedState& z_h,
   return -beta * (z_h[0] + sgn * gamma);
 }
 
-void NonsmoothTimeVarying::on_reset(const LawStart& /*start*/) {
-  h_ = -1.0;
-  k_ = 0.0;
-}
-
 LawOutput NonsmoothTimeVarying::on_step(const LawInput& in) noexcept {
   const auto& p = params();
   const kinematics::ChainedState z = kinematics::to_chained(to_frame(in.reference.pose, in.pose));

@@ -6,13 +6,6 @@
 
 namespace wmr::control {
 
-PolarCoordinates::PolarCoordinates(const Params& params)
-    : LawBase(params), polar_(this->params().rho_min_m) {}
-
-void PolarCoordinates::on_reset(const LawStart& /*start*/) {
-  polar_.reset();
-}
-
 LawOutput PolarCoordinates::on_step(const LawInput& in) noexcept {
   const auto& p = params();
   const kinematics::PolarState s = polar_.update(to_frame(in.reference.pose, in.pose));

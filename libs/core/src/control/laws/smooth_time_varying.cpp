@@ -11,12 +11,6 @@ double heating_function(double e2, double t, double k5) {
   return std::tanh(0.5 * k5 * e2) * std::sin(t);
 }
 
-void SmoothTimeVarying::on_reset(const LawStart& /*start*/) {
-  x_d_ = 0.0;
-  v_d_ = 0.0;
-  dt_ = 0.0;
-}
-
 LawOutput SmoothTimeVarying::on_step(const LawInput& in) noexcept {
   x_d_ += in.elapsed_s.value_or(dt_) * v_d_;  // (6.2) over the time the last command was held
   const Pose2 q = to_frame(in.reference.pose, in.pose);

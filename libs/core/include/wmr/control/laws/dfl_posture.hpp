@@ -117,9 +117,7 @@ class DflPosture final : public LawBase<DflPosture, DflPostureParams> {
  public:
   static constexpr std::string_view kName = "dfl_posture";
   static constexpr LawKind kKind = LawKind::kPosture;
-
-  /// @throws std::invalid_argument if `params` is invalid.
-  explicit DflPosture(const Params& params = {});
+  using LawBase::LawBase;
 
   /// ξ (m/s) for the next step, if it comes one dt after the last.
   [[nodiscard]] double xi_mps() const { return compensator_.next_xi(); }
@@ -133,7 +131,8 @@ class DflPosture final : public LawBase<DflPosture, DflPostureParams> {
   void on_reset(const LawStart& start) override;
   LawOutput on_step(const LawInput& in) noexcept override;
 
-  DflCompensator compensator_;
+  DflCompensator compensator_{{DflStep::kVelocityChain, DflThreshold::kCreep, params().xi_min_mps,
+                               params().creep_horizon_s}};
   bool hold_ = false;  ///< started at the goal: zero command
 };
 

@@ -56,9 +56,7 @@ class DflTracking final : public LawBase<DflTracking, DflTrackingParams> {
  public:
   static constexpr std::string_view kName = "dfl";
   static constexpr LawKind kKind = LawKind::kTracking;
-
-  /// @throws std::invalid_argument if `params` is invalid.
-  explicit DflTracking(const Params& params = {});
+  using LawBase::LawBase;
 
  private:
   /// ξ(0) = start.xi0 if given, else v_d(0) (Sec. 5.4). A |ξ(0)| below xi_min is reset at the
@@ -67,7 +65,7 @@ class DflTracking final : public LawBase<DflTracking, DflTrackingParams> {
   void on_reset(const LawStart& start) override;
   LawOutput on_step(const LawInput& in) noexcept override;
 
-  DflCompensator compensator_;
+  DflCompensator compensator_{{DflStep::kEuler, DflThreshold::kReset, params().xi_min_mps}};
 };
 
 }  // namespace wmr::control

@@ -69,7 +69,10 @@ class NonsmoothTimeVarying final
 
  private:
   /// Forgets the sampled state: the first step samples z.
-  void on_reset(const LawStart& start) override;
+  void on_reset(const LawStart& /*start*/) override {
+    h_ = -1.0;
+    k_ = 0.0;
+  }
   LawOutput on_step(const LawInput& in) noexcept override;
 
   double h_ = -1.0;  ///< current sampling interval; −1: none sampled since reset

@@ -54,15 +54,13 @@ class PolarCoordinates final : public LawBase<PolarCoordinates, PolarCoordinates
   static constexpr std::string_view kName = "polar";
   static constexpr LawKind kKind = LawKind::kPosture;
   using LawBase::LawBase;
-  /// @throws std::invalid_argument if `params` is invalid.
-  explicit PolarCoordinates(const Params& params = {});
 
  private:
   /// Forgets the retained bearing.
-  void on_reset(const LawStart& start) override;
+  void on_reset(const LawStart& /*start*/) override { polar_.reset(); }
   LawOutput on_step(const LawInput& in) noexcept override;
 
-  kinematics::RetainedPolar polar_;
+  kinematics::RetainedPolar polar_{params().rho_min_m};
 };
 
 }  // namespace wmr::control

@@ -65,7 +65,7 @@ class SmoothTimeVarying final : public LawBase<SmoothTimeVarying, SmoothTimeVary
 
  private:
   /// Sets x_d(0) = 0.
-  void on_reset(const LawStart& start) override;
+  void on_reset(const LawStart& /*start*/) override { x_d_ = v_d_ = dt_ = 0.0; }
   LawOutput on_step(const LawInput& in) noexcept override;
 
   double x_d_ = 0.0;  ///< x_d at the last step, m

@@ -12,9 +12,7 @@ namespace {
 
 constexpr std::string_view kLaw = DflPosture::kName;
 
-std::string num(double value) {
-  return format_number(value);
-}
+constexpr auto& num = format_number;
 
 std::string describe_start(const Pose2& e) {
   return "start (x, y, theta) = (" + num(e.x) + ", " + num(e.y) + ", " + num(e.theta) +

@@ -17,10 +17,8 @@ LawOutput IoLinearization::on_step(const LawInput& in) noexcept {
   const double e2 = (qd.y + b * sd) - (in.pose.y + b * s);
   const double u1 = ff.v * cd - b * ff.omega * sd + params().k1 * e1;
   const double u2 = ff.v * sd + b * ff.omega * cd + params().k2 * e2;
-  LawOutput out;
-  out.command = {c * u1 + s * u2, (c * u2 - s * u1) / b};
-  out.internals.error = {e1, e2, wrap_angle(qd.theta - in.pose.theta)};
-  return out;
+  return {.command = {c * u1 + s * u2, (c * u2 - s * u1) / b},
+          .internals = {.error = {e1, e2, wrap_angle(qd.theta - in.pose.theta)}}};
 }
 
 }  // namespace wmr::control

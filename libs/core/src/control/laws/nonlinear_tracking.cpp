@@ -16,10 +16,9 @@ Twist2 nonlinear_tracking_command(const std::array<double, 3>& e, const Twist2& 
 LawOutput NonlinearTracking::on_step(const LawInput& in) noexcept {
   const Twist2& ff = in.reference.feedforward;
   const double k = 2.0 * params().zeta * std::sqrt(ff.omega * ff.omega + params().b * ff.v * ff.v);
-  LawOutput out;
-  out.internals.error = tracking_error(in.pose, in.reference.pose);
-  out.command = nonlinear_tracking_command(out.internals.error, ff, k, params().b, k);
-  return out;
+  const auto e = tracking_error(in.pose, in.reference.pose);
+  return {.command = nonlinear_tracking_command(e, ff, k, params().b, k),
+          .internals = {.error = e}};
 }
 
 }  // namespace wmr::control

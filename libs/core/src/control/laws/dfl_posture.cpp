@@ -12,9 +12,7 @@ namespace {
 
 constexpr std::string_view kLaw = DflPosture::kName;
 
-std::string num(double value) {
-  return format_number(value);
-}
+constexpr auto& num = format_number;
 
 std::string describe_start(const Pose2& e) {
   return "start (x, y, theta) = (" + num(e.x) + ", " + num(e.y) + ", " + num(e.theta) +
@@ -28,11 +26,7 @@ std::string describe_start(const Pose2& e) {
 }  // namespace
 
 void DflPostureParams::validate() const {
-  for (const auto& f : fields()) {
-    if (f.member == &DflPostureParams::refuse_wrong_approach) continue;  // a flag, checked below
-    const double value = this->*(f.member);
-    if (!(value > 0.0)) throw_bad_param(kLaw, f.name, value, std::string(f.name) + " > 0");
-  }
+  check_fields(kLaw, *this);
   const double d1 = kd1 * kd1 - 4.0 * kp1;
   const double d2 = kd2 * kd2 - 4.0 * kp2;
   if (!(d1 > 0.0)) {
@@ -53,9 +47,6 @@ void DflPostureParams::validate() const {
     throw_bad_param(kLaw, "kd2", kd2,
                     "kd2 - kd1 = " + num(kd2 - kd1) + " > 2 sqrt(kd2^2 - 4 kp2) = " + num(bound) +
                         " (6.14: the y roots faster than the x roots)");
-  }
-  if (refuse_wrong_approach != 0.0 && refuse_wrong_approach != 1.0) {
-    throw_bad_param(kLaw, "refuse_wrong_approach", refuse_wrong_approach, "0 or 1");
   }
 }
 
@@ -79,11 +70,6 @@ std::optional<DflForbiddenXi0> dfl_forbidden_xi0(const DflPostureParams& p, cons
   if (!(e > 0.0 && e < 1.0)) return std::nullopt;  // the zero is at t <= 0, or nowhere
   return DflForbiddenXi0{xi0, std::log(e) / (r.fast - r.slow)};
 }
-
-DflPosture::DflPosture(const Params& params)
-    : LawBase(params),
-      compensator_({DflStep::kVelocityChain, DflThreshold::kCreep, this->params().xi_min_mps,
-                    this->params().creep_horizon_s}) {}
 
 void DflPosture::on_reset(const LawStart& start) {
   const auto& p = params();

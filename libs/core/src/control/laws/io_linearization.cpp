@@ -4,13 +4,6 @@
 
 namespace wmr::control {
 
-void IoLinearizationParams::validate() const {
-  if (!(std::isfinite(b_m) && b_m != 0.0))
-    throw_bad_param("io_linearization", "b_m", b_m, "a finite b_m != 0 (Sec. 3.3)");
-  if (!(k1 > 0.0)) throw_bad_param("io_linearization", "k1", k1, "k1 > 0");
-  if (!(k2 > 0.0)) throw_bad_param("io_linearization", "k2", k2, "k2 > 0");
-}
-
 LawOutput IoLinearization::on_step(const LawInput& in) noexcept {
   const double b = params().b_m;
   const Pose2& qd = in.reference.pose;
@@ -24,10 +17,8 @@ LawOutput IoLinearization::on_step(const LawInput& in) noexcept {
   const double e2 = (qd.y + b * sd) - (in.pose.y + b * s);
   const double u1 = ff.v * cd - b * ff.omega * sd + params().k1 * e1;
   const double u2 = ff.v * sd + b * ff.omega * cd + params().k2 * e2;
-  LawOutput out;
-  out.command = {c * u1 + s * u2, (c * u2 - s * u1) / b};
-  out.internals.error = {e1, e2, wrap_angle(qd.theta - in.pose.theta)};
-  return out;
+  return {.command = {c * u1 + s * u2, (c * u2 - s * u1) / b},
+          .internals = {.error = {e1, e2, wrap_angle(qd.theta - in.pose.theta)}}};
 }
 
 }  // namespace wmr::control

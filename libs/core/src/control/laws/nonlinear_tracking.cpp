@@ -6,12 +6,6 @@
 
 namespace wmr::control {
 
-void NonlinearTrackingParams::validate() const {
-  if (!(zeta > 0.0 && zeta < 1.0))
-    throw_bad_param("nonlinear", "zeta", zeta, "0 < zeta < 1 (5.12)");
-  if (!(b > 0.0)) throw_bad_param("nonlinear", "b", b, "b > 0 (5.12)");
-}
-
 Twist2 nonlinear_tracking_command(const std::array<double, 3>& e, const Twist2& feedforward,
                                   double k1, double k2bar, double k3) {
   const double vd = feedforward.v;
@@ -22,10 +16,9 @@ Twist2 nonlinear_tracking_command(const std::array<double, 3>& e, const Twist2& 
 LawOutput NonlinearTracking::on_step(const LawInput& in) noexcept {
   const Twist2& ff = in.reference.feedforward;
   const double k = 2.0 * params().zeta * std::sqrt(ff.omega * ff.omega + params().b * ff.v * ff.v);
-  LawOutput out;
-  out.internals.error = tracking_error(in.pose, in.reference.pose);
-  out.command = nonlinear_tracking_command(out.internals.error, ff, k, params().b, k);
-  return out;
+  const auto e = tracking_error(in.pose, in.reference.pose);
+  return {.command = nonlinear_tracking_command(e, ff, k, params().b, k),
+          .internals = {.error = e}};
 }
 
 }  // namespace wmr::control

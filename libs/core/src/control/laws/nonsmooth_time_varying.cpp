@@ -3,19 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <string>
 
 namespace wmr::control {
-
-void NonsmoothTimeVaryingParams::validate() const {
-  for (const auto& f : fields()) {
-    const double value = this->*(f.member);
-    if (!(value > 0.0)) {
-      throw_bad_param(NonsmoothTimeVarying::kName, f.name, value,
-                      std::string(f.name) + " > 0 (6.4)-(6.9)");
-    }
-  }
-}
 
 double nonsmooth_sampled_gain(const kinematics::ChainedState& z_h,
                               const NonsmoothTimeVaryingParams& p) {
@@ -23,11 +12,6 @@ double nonsmooth_sampled_gain(const kinematics::ChainedState& z_h,
   const double sgn = z_h[0] >= 0.0 ? 1.0 : -1.0;
   const double gamma = p.kappa * std::sqrt(std::hypot(z_h[1], z_h[2]));
   return -beta * (z_h[0] + sgn * gamma);
-}
-
-void NonsmoothTimeVarying::on_reset(const LawStart& /*start*/) {
-  h_ = -1.0;
-  k_ = 0.0;
 }
 
 LawOutput NonsmoothTimeVarying::on_step(const LawInput& in) noexcept {

@@ -55,7 +55,6 @@
 
 #include "wmr/control/dfl_compensator.hpp"
 #include "wmr/control/law_base.hpp"
-#include "wmr/control/params.hpp"
 
 namespace wmr::control {
 
@@ -91,10 +90,10 @@ struct DflPostureParams {
               "the creep test looks this far ahead: |y| >= xi_min / (kp2 creep_horizon_s) is "
               "corrected at any period"},
              {"refuse_wrong_approach", &DflPostureParams::refuse_wrong_approach, "0/1",
-              "1: refuse an xi(0) with which x changes sign and theta -> pi"}}};
+              "1: refuse an xi(0) with which x changes sign and theta -> pi", Rule::kFlag}}};
   }
-  /// @throws std::invalid_argument unless the gains are > 0 and satisfy (6.13)–(6.14), the
-  ///         tolerances, xi0_mps and creep_horizon_s are > 0 and refuse_wrong_approach is 0 or 1.
+  /// @throws std::invalid_argument for a field that breaks its rule (check_fields()) or gains
+  ///         that break (6.13)–(6.14).
   void validate() const;
 };
 
@@ -118,9 +117,7 @@ class DflPosture final : public LawBase<DflPosture, DflPostureParams> {
  public:
   static constexpr std::string_view kName = "dfl_posture";
   static constexpr LawKind kKind = LawKind::kPosture;
-
-  /// @throws std::invalid_argument if `params` is invalid.
-  explicit DflPosture(const Params& params = {});
+  using LawBase::LawBase;
 
   /// ξ (m/s) for the next step, if it comes one dt after the last.
   [[nodiscard]] double xi_mps() const { return compensator_.next_xi(); }
@@ -134,7 +131,8 @@ class DflPosture final : public LawBase<DflPosture, DflPostureParams> {
   void on_reset(const LawStart& start) override;
   LawOutput on_step(const LawInput& in) noexcept override;
 
-  DflCompensator compensator_;
+  DflCompensator compensator_{{DflStep::kVelocityChain, DflThreshold::kCreep, params().xi_min_mps,
+                               params().creep_horizon_s}};
   bool hold_ = false;  ///< started at the goal: zero command
 };
 

@@ -29,7 +29,6 @@
 
 #include "wmr/control/dfl_compensator.hpp"
 #include "wmr/control/law_base.hpp"
-#include "wmr/control/params.hpp"
 
 namespace wmr::control {
 
@@ -49,20 +48,15 @@ struct DflTrackingParams {
              {"xi_min_mps", &DflTrackingParams::xi_min_mps, "m/s",
               "|xi| below this is reset to +-xi_min (Sec. 5.4), > 0"},
              {"use_odometry_velocity", &DflTrackingParams::use_odometry_velocity, "-",
-              "1: xdot, ydot from the odometric v instead of xi (5.16); 0 or 1"}}};
+              "1: xdot, ydot from the odometric v instead of xi (5.16); 0 or 1", Rule::kFlag}}};
   }
-  /// @throws std::invalid_argument unless all gains and xi_min_mps are > 0 and
-  ///         use_odometry_velocity is 0 or 1.
-  void validate() const;
 };
 
 class DflTracking final : public LawBase<DflTracking, DflTrackingParams> {
  public:
   static constexpr std::string_view kName = "dfl";
   static constexpr LawKind kKind = LawKind::kTracking;
-
-  /// @throws std::invalid_argument if `params` is invalid.
-  explicit DflTracking(const Params& params = {});
+  using LawBase::LawBase;
 
  private:
   /// ξ(0) = start.xi0 if given, else v_d(0) (Sec. 5.4). A |ξ(0)| below xi_min is reset at the
@@ -71,7 +65,7 @@ class DflTracking final : public LawBase<DflTracking, DflTrackingParams> {
   void on_reset(const LawStart& start) override;
   LawOutput on_step(const LawInput& in) noexcept override;
 
-  DflCompensator compensator_;
+  DflCompensator compensator_{{DflStep::kEuler, DflThreshold::kReset, params().xi_min_mps}};
 };
 
 }  // namespace wmr::control

@@ -32,7 +32,6 @@
 #include <string_view>
 
 #include "wmr/control/law_base.hpp"
-#include "wmr/control/params.hpp"
 #include "wmr/kinematics/chained_form.hpp"
 
 namespace wmr::control {
@@ -53,8 +52,6 @@ struct NonsmoothTimeVaryingParams {
              {"lambda3", &NonsmoothTimeVaryingParams::lambda3, "1/s",
               "lambda3 > 0, rate of z3 -> 0 (6.8)"}}};
   }
-  /// @throws std::invalid_argument unless every parameter is > 0.
-  void validate() const;
 };
 
 /// k(z(t_h)) of (6.6), rad/s.
@@ -72,7 +69,10 @@ class NonsmoothTimeVarying final
 
  private:
   /// Forgets the sampled state: the first step samples z.
-  void on_reset(const LawStart& start) override;
+  void on_reset(const LawStart& /*start*/) override {
+    h_ = -1.0;
+    k_ = 0.0;
+  }
   LawOutput on_step(const LawInput& in) noexcept override;
 
   double h_ = -1.0;  ///< current sampling interval; −1: none sampled since reset

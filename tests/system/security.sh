@@ -19,8 +19,18 @@ source "$(dirname "$0")/common.sh"
 BIN="$1" DOMAIN="$2" CASE="$3" TASKS="$4"
 WORK="$(mktemp -d /tmp/wmr-security-XXXXXX)"
 INTRUDER_PID=""
+stop_intruder() {  # SIGTERM, then SIGKILL after 10 s; its exit code
+  kill "$INTRUDER_PID" 2>/dev/null
+  local i
+  for ((i = 0; i < 100; i++)); do kill -0 "$INTRUDER_PID" 2>/dev/null || break; sleep 0.1; done
+  kill -0 "$INTRUDER_PID" 2>/dev/null && { echo "the intruder did not stop in 10 s: SIGKILL" >&2; kill -KILL "$INTRUDER_PID"; }
+  wait "$INTRUDER_PID"
+  local rc=$?
+  INTRUDER_PID=""
+  return $rc
+}
 cleanup() {
-  [[ -n "$INTRUDER_PID" ]] && kill "$INTRUDER_PID" 2>/dev/null && wait "$INTRUDER_PID" 2>/dev/null
+  [[ -n "$INTRUDER_PID" ]] && stop_intruder
   if [[ ${KEEP:-0} == 1 ]]; then echo "kept $WORK" >&2; else rm -rf "$WORK"; fi
 }
 trap cleanup EXIT
@@ -96,10 +106,8 @@ lockstep_*)
   INTRUDER_PID=$!
   "$(dirname "$0")/run_equals_sim.sh" "$BIN" "$DOMAIN" "$TASKS/eight_matched.yaml" supermario 0 \
     "${run[@]}" --secure "$SEC" || fail "the secure run differs from wmr-sim (or failed)"
-  kill -INT "$INTRUDER_PID"
-  wait "$INTRUDER_PID"
+  stop_intruder
   rc=$?
-  INTRUDER_PID=""
   [[ $rc -eq 0 ]] || fail "the intruder exited with $rc"
   received=$(json "$WORK/intruder.json" "j['received_total']")
   sent=$(json "$WORK/intruder.json" "j['sent']")
@@ -116,9 +124,7 @@ control)
   "$BIN/wmr-run" "$TASKS/eight_matched.yaml" --mode lockstep --profile supermario --domain "$DOMAIN" \
     --json --quiet > "$WORK/run.json" 2> "$WORK/run.err"
   echo "plain run with the intruder: exit $?"
-  kill -INT "$INTRUDER_PID"
-  wait "$INTRUDER_PID"
-  INTRUDER_PID=""
+  stop_intruder || fail "the intruder exited with $?"
   received=$(json "$WORK/intruder.json" "j['received_total']")
   non_finite=$(json "$WORK/run.json" "j['guard']['non_finite']")
   echo "plain run: the intruder received $received samples; the robot refused $non_finite non-finite commands"

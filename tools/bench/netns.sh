@@ -4,7 +4,9 @@
 # the supervisor's discovery time (its participant created → every other component discovered),
 # wall time per period, and the bytes each host sent and received on its link per period.
 #   tools/bench/netns.sh BIN_DIR [TASK]
+# $WMR_BENCH_RUN_ARGS: more wmr-run options for every run (tools/bench/security.sh: --secure DIR).
 set -uo pipefail
+read -r -a EXTRA <<< "${WMR_BENCH_RUN_ARGS:-}"
 BIN="$1"
 TASK="${2:-$(dirname "$0")/../../deploy/tasks/eight_matched.yaml}"
 WORK="$(mktemp -d /tmp/wmr-bench-netns-XXXXXX)"
@@ -14,7 +16,7 @@ run() {
   local label="$1"; shift
   local start end
   start=$(date +%s.%N)
-  "$BIN/wmr-run" "$TASK" --profile supermario "$@" > /dev/null 2> "$WORK/err" || {
+  "$BIN/wmr-run" "$TASK" --profile supermario "$@" "${EXTRA[@]}" > /dev/null 2> "$WORK/err" || {
     echo "$label: wmr-run failed: $(tail -n 3 "$WORK/err")"; return; }
   end=$(date +%s.%N)
   local disc periods links
@@ -38,7 +40,7 @@ printf '%-34s %12s  %s\n' "discovery (1-period run)" discovery_s "bytes on each 
 ONE="$(dirname "$0")/../../tests/system/tasks/wait_one_period.yaml"
 discovery() {
   local label="$1"; shift
-  "$BIN/wmr-run" "$ONE" "$@" --hosts netns > /dev/null 2> "$WORK/err" || {
+  "$BIN/wmr-run" "$ONE" "$@" --hosts netns "${EXTRA[@]}" > /dev/null 2> "$WORK/err" || {
     echo "$label: wmr-run failed: $(tail -n 3 "$WORK/err")"; return; }
   local disc links
   disc="$(grep -o "all [0-9]* components discovered after [0-9.]* s" "$WORK/err" | awk '{print $6}')"

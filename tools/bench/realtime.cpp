@@ -42,6 +42,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 struct Options {
+  std::string secure;  ///< --secure DIR: DDS Security (docs/SECURITY.md)
   std::string task_file;
   std::uint32_t cycles = 2000;
   std::string profile = "ideal";
@@ -114,6 +115,7 @@ int run(const Options& o) {
   }
   wmr::launch::LaunchOptions lo;
   lo.exe_dir = wmr::launch::self_dir();
+  if (!o.secure.empty()) lo.secure_dir = fs::absolute(o.secure).string();
   lo.domain = o.domain;
   if (!lo.domain) {
     if (const char* env = std::getenv("WMR_DOMAIN"); env != nullptr && *env != '\0') {
@@ -277,6 +279,8 @@ int main(int argc, char** argv) {
   app.add_option("--domain", o.domain, "DDS domain id (default $WMR_DOMAIN, else a free one)")
       ->transform(wmr::config::cli::integer(0, 232));
   app.add_flag("--json", o.json, "print the results as JSON");
+  app.add_option("--secure", o.secure,
+                 "DDS Security for every component: a folder of tools/wmr security init");
   app.add_flag("--no-recorder", o.no_recorder, "leave the recorder out of the deployment");
   app.add_option("--log", o.log_file, "keep the components' log lines in FILE");
   CLI11_PARSE(app, argc, argv);

@@ -136,8 +136,11 @@ std::string subject_of(const std::string& name) {
 
 std::string governance_xml() {
   // The per-period topics carry 24 bytes a period over the radio's budget: their submessages are
-  // signed (one GMAC tag), not encrypted. What commands or stops a task is encrypted too.
-  auto rule = [](const std::string& expr, const char* protection) {
+  // signed (one GMAC tag over header and payload), not encrypted, and the payload is not signed
+  // a second time (data NONE: Fast DDS 2.9 fails to decode SIGN-protected payloads of some
+  // writers, "Error decoding encoded payload", docs/SECURITY.md). What commands a task is
+  // encrypted, submessage and payload.
+  auto rule = [](const std::string& expr, const char* metadata, const char* data) {
     return std::string("      <topic_rule><topic_expression>") + expr +
            "</topic_expression>"
            "<enable_discovery_protection>true</enable_discovery_protection>"
@@ -145,7 +148,7 @@ std::string governance_xml() {
            "<enable_read_access_control>true</enable_read_access_control>"
            "<enable_write_access_control>true</enable_write_access_control>"
            "<metadata_protection_kind>" +
-           protection + "</metadata_protection_kind><data_protection_kind>" + protection +
+           metadata + "</metadata_protection_kind><data_protection_kind>" + data +
            "</data_protection_kind></topic_rule>\n";
   };
   std::string s = kXmlHead;
@@ -157,8 +160,8 @@ std::string governance_xml() {
        "      <liveliness_protection_kind>SIGN</liveliness_protection_kind>\n"
        "      <rtps_protection_kind>NONE</rtps_protection_kind>\n"
        "      <topic_access_rules>\n";
-  s += rule("*/" + std::string(bus::topics::kTask), "ENCRYPT");
-  s += rule("*", "SIGN");
+  s += rule("*/" + std::string(bus::topics::kTask), "ENCRYPT", "ENCRYPT");
+  s += rule("*", "SIGN", "NONE");
   s += "      </topic_access_rules>\n    </domain_rule>\n  </domain_access_rules>\n</dds>\n";
   return s;
 }

@@ -17,6 +17,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/run/CMakeLists.txt)
   add_subdirectory(run)
 endif()
 add_subdirectory(recording)
+add_subdirectory(estop)
 
 # A recording read back with libs/telemetry's typed reader (checks the plotter's test fixture).
 if(TARGET wmr_telemetry)
@@ -52,7 +53,7 @@ if(WMR_BUILD_TESTS)
                /usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/plot/make_fixture_recording.py' $d/eight_offset_dfl.csv --law dfl --out $d/r.db >/dev/null
                '$<TARGET_FILE:wmr-recording-check>' $d/r.db | tee $d/out
                grep '^mario/' $d/out | sort > $d/topics
-               printf '%s\\n' 'mario/clock 2513' 'mario/control_state 2513' 'mario/encoders 0' 'mario/ground_truth 2513' 'mario/pose 2513' 'mario/reference 2513' 'mario/robot_status 126' 'mario/task 2' 'mario/task_status 4' 'mario/wheel_cmd 0' | sort | diff - $d/topics
+               printf '%s\\n' 'mario/clock 2513' 'mario/control_state 2513' 'mario/emergency_stop 0' 'mario/encoders 0' 'mario/ground_truth 2513' 'mario/pose 2513' 'mario/reference 2513' 'mario/robot_status 126' 'mario/task 2' 'mario/task_status 4' 'mario/wheel_cmd 0' | sort | diff - $d/topics
                /usr/bin/python3 '${CMAKE_CURRENT_SOURCE_DIR}/plot/make_fixture_recording.py' $d/eight_offset_dfl.csv --law dfl --out $d/bad.db --no-format >/dev/null
                ! '$<TARGET_FILE:wmr-recording-check>' $d/bad.db 2>/dev/null")
     set_tests_properties(plot_fixture_is_a_recording PROPERTIES LABELS "tools;plot" TIMEOUT 60)

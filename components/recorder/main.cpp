@@ -21,7 +21,8 @@
 // reliable keep-all (Context::qos): the recording has every sample. robot_status is not waited
 // for (a robot that does not publish it must not hold the start back by --match-timeout-s; it is
 // transient local, so a reader matched late still gets the newest), and its samples do not keep
-// the drain going: it is not per period.
+// the drain going: it is not per period. The same for emergency_stop (state, latched: written
+// only when an operator raises or releases it).
 
 #include <fnmatch.h>
 #include <spdlog/spdlog.h>
@@ -285,7 +286,9 @@ int record(wmr::component::Context& ctx, const Options& o) {
         if (!chosen(o.topics, robot, info.suffix)) continue;
         recs.push_back(
             make_recorder(*ctx.participant, out, robot, info, reader_qos(info, ctx), end));
-        recs.back()->is_status = info.kind == bus::MessageKind::kRobotStatus;
+        // Not waited for: robot_status, and emergency_stop (nobody writes it unless it is raised).
+        recs.back()->is_status = info.kind == bus::MessageKind::kRobotStatus ||
+                                 info.kind == bus::MessageKind::kEmergencyStop;
       }
     }
   };

@@ -22,3 +22,11 @@ if(WMR_BUILD_TESTS)
                    ${PROJECT_SOURCE_DIR}/deploy/tasks/forward_parking_polar.yaml)
   set_tests_properties(components.robot.swap PROPERTIES LABELS "components" TIMEOUT 90)
 endif()
+if(WMR_BUILD_TESTS)
+  # The emergency stop in real time: obeyed within a period, latched for a late robot, released.
+  add_test(NAME components.robot.estop
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test/robot_estop.sh
+                   $<TARGET_FILE_DIR:wmr-robot> 132
+                   ${PROJECT_SOURCE_DIR}/deploy/tasks/forward_parking_polar.yaml)
+  set_tests_properties(components.robot.estop PROPERTIES LABELS "components" TIMEOUT 120)
+endif()

@@ -15,6 +15,7 @@
 
 #include "wmr/bus/bus.hpp"
 #include "wmr/component/convert.hpp"
+#include "wmr/component/estop.hpp"
 #include "wmr/robot/robot_core.hpp"
 #include "wmr/serial/serial_driver.hpp"
 
@@ -110,6 +111,8 @@ class RobotApp {
         task_(*ctx.participant, ctx.topic(bus::topics::kTask), bus::qos::kCommand),
         status_(*ctx.participant, ctx.topic(bus::topics::kRobotStatus),
                 ctx.qos(bus::topics::kRobotStatus)),
+        estop_(*ctx.participant, ctx.topic(bus::topics::kEmergencyStop),
+               ctx.qos(bus::topics::kEmergencyStop)),
         status_every_(std::max<std::uint32_t>(
             1, static_cast<std::uint32_t>(std::lround(1.0 / core_.config().period_s)))) {}
 
@@ -129,9 +132,10 @@ class RobotApp {
     const robot::LinkCounters& l = link.counters;
     ctx_.log->info(
         "{} periods; commands accepted {}, refused: non-finite {}, out of range {}, out of "
-        "sequence {}, stale {}; watchdog stops {}; radio frames lost {}",
+        "sequence {}, stale {}, emergency stop {}; watchdog stops {}; limited in {} periods; "
+        "radio frames lost {}",
         core_.period(), c.accepted, c.non_finite, c.out_of_range, c.out_of_sequence, c.stale,
-        c.watchdog_stops, core_.frames_lost());
+        c.estopped, c.watchdog_stops, c.limited, core_.frames_lost());
     ctx_.log->info(
         "link ({}): {}; frames rx {} tx {}, bytes rx {} tx {}, CRC errors {}, bad frames {}, "
         "resync bytes {}, seq gaps {}, duplicates {}, superseded {}, link downs {}, reconnects {}",
@@ -221,9 +225,62 @@ class RobotApp {
   }
 
   void publish_status(std::uint32_t k, std::int64_t stamp, const robot::LinkStatus& st) {
-    ctx_.write(status_,
-               component::to_status(ctx_.options.robot, status_seq_++, k, stamp,
-                                    core_.driver().name(), options_.device, core_.counters(), st));
+    bus::RobotStatus m =
+        component::to_status(ctx_.options.robot, status_seq_++, k, stamp, core_.driver().name(),
+                             options_.device, core_.counters(), st);
+    m.estop_engaged = core_.emergency_stopped();
+    m.estop_period = core_.emergency_stop_period().value_or(0);
+    if (m.estop_engaged) m.estop_source.assign_truncated(latch_.newest()->source.view());
+    if (latch_.newest()) m.estop_seq = latch_.newest()->seq;
+    ctx_.write(status_, m);
+  }
+
+  /// The emergency stop (docs/SECURITY.md): every sample that came is folded into the latch;
+  /// a change engages or releases the core from the current period on, is logged, and is
+  /// published in robot_status at once. Called at the start of every period (before the guard)
+  /// and before every command is handed to the core.
+  void check_estop() {
+    bus::EmergencyStop m;
+    bus::SampleInfo info;
+    bool changed = false;
+    std::int64_t source_ns = 0;
+    for (const auto& [p, ns] : pending_estops_) {
+      if (latch_.update(p)) {
+        changed = true;
+        source_ns = ns;
+      }
+    }
+    pending_estops_.clear();
+    while (estop_.take(m, &info)) {
+      if (latch_.update(m)) {
+        changed = true;
+        source_ns = info.source_timestamp_ns;
+      }
+    }
+    if (!changed || latch_.engaged() == core_.emergency_stopped()) return;
+    const bus::EmergencyStop& n = *latch_.newest();
+    core_.set_emergency_stop(n.engaged);
+    const std::uint32_t k = core_.period();
+    const double latency_us =
+        std::chrono::duration<double, std::micro>(
+            std::chrono::system_clock::now().time_since_epoch() -
+            std::chrono::nanoseconds(source_ns))
+            .count();
+    if (n.engaged) {
+      ctx_.log->error("period {}: {} (seq {}): wheels held at zero until released", k,
+                      latch_.status(), n.seq);
+    } else {
+      ctx_.log->warn("period {}: emergency stop released by {} (seq {})", k, n.source.view(),
+                     n.seq);
+    }
+    estop_events_.push_back({{"engaged", n.engaged},
+                             {"seq", n.seq},
+                             {"source", std::string(n.source.view())},
+                             {"reason", std::string(n.reason.view())},
+                             {"period", k},
+                             {"latency_us", latency_us}});
+    publish_status(k, component::period_stamp_ns(k, core_.config().period_s),
+                   core_.driver().status());
   }
 
   /// The driver's time base: a hardware driver's is the monotonic clock; the emulator's is the
@@ -242,8 +299,44 @@ class RobotApp {
     return true;
   }
 
+  /// Before the first period: an emergency stop raised before this robot started is obeyed from
+  /// that period on. For every estop tool discovered so far ("wmr-estop", "estop@host"), wait
+  /// (at most 1 s) until the emergency_stop reader matched as many writers and their latched
+  /// samples are in. (A holder discovered only later is obeyed from the period it arrives in.)
+  void await_latched_estop() {
+    const auto until = steady_clock::now() + std::chrono::seconds(1);
+    int holders = 0;
+    for (;;) {
+      holders = 0;
+      for (const auto& name : ctx_.participant->remote_participants())
+        holders += component::is_estop_participant(name) ? 1 : 0;
+      if (estop_.matched() >= holders || steady_clock::now() >= until ||
+          component::stop_requested()) {
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    if (holders > 0) {
+      // Transient local: the samples follow the match; each holder has exactly one.
+      int got = 0;
+      bus::EmergencyStop m;
+      bus::SampleInfo info;
+      while (got < holders && steady_clock::now() < until && !component::stop_requested()) {
+        while (estop_.take(m, &info)) {
+          ++got;
+          pending_estops_.push_back({m, info.source_timestamp_ns});
+        }
+        estop_.wait(std::chrono::milliseconds(10));
+      }
+      ctx_.log->info("{} emergency-stop holder(s) on the domain, {} latched sample(s) read",
+                     holders, got);
+    }
+    check_estop();
+  }
+
   int lockstep() {
     if (!wait_for_readers()) return component::stop_requested() ? 0 : 1;
+    await_latched_estop();
     ctx_.log->info("lockstep: clock readers {}, encoder readers {}: starting", clock_.matched(),
                    encoders_.matched());
     bus::WheelCommand cmd;
@@ -251,6 +344,7 @@ class RobotApp {
       const std::uint32_t k = core_.period();
       if (component::stop_requested() || end_reached(k)) break;
       if (options_.max_periods != 0 && k >= options_.max_periods) break;
+      check_estop();
       if (hardware_) {
         // Serial lockstep (wmr-board --lockstep is clocked by the command frames): the board's
         // report of this period comes after the previous period's frame.
@@ -288,6 +382,7 @@ class RobotApp {
           }
           wheel_cmd_.wait(kPoll);
         }
+        check_estop();
         core_.receive_command(r.period, component::wheels_of(cmd),
                               driver_now().value_or(*r.delivered_at_s));
       }
@@ -306,12 +401,14 @@ class RobotApp {
           "real time: clock readers {}, encoder readers {}, wheel_cmd writers {}: starting",
           clock_.matched(), encoders_.matched(), wheel_cmd_.matched());
     }
+    await_latched_estop();
     auto next = steady_clock::now();
     bus::WheelCommand cmd;
     while (!component::stop_requested()) {
       const std::uint32_t k = core_.period();
       if (end_reached(k)) break;
       if (options_.max_periods != 0 && k - core_.first_period() >= options_.max_periods) break;
+      check_estop();
       if (options_.max_served_periods != 0 && served_from_ &&
           k - *served_from_ >= options_.max_served_periods) {
         break;
@@ -333,6 +430,7 @@ class RobotApp {
       while (!answered) {
         bus::SampleInfo info;
         while (wheel_cmd_.take(cmd, &info)) {
+          check_estop();
           core_.receive_command(cmd.seq, component::wheels_of(cmd), driver_now().value_or(sent_at));
           if (cmd.seq == r.period && r.delivered_at_s && !answered) {
             answered = true;
@@ -393,7 +491,11 @@ class RobotApp {
                      {"out_of_range", c.out_of_range},
                      {"out_of_sequence", c.out_of_sequence},
                      {"stale", c.stale},
-                     {"watchdog_stops", c.watchdog_stops}};
+                     {"watchdog_stops", c.watchdog_stops},
+                     {"estopped", c.estopped},
+                     {"limited", c.limited}};
+    j["emergency_stops"] = estop_events_;
+    j["estop_engaged"] = core_.emergency_stopped();
     j["radio_frames_lost"] = core_.frames_lost();
     j["driver"] = core_.driver().name();
     const robot::LinkStatus link = core_.driver().status();
@@ -446,6 +548,11 @@ class RobotApp {
   bus::Reader<bus::WheelCommand> wheel_cmd_;
   bus::Reader<bus::Task> task_;
   bus::Writer<bus::RobotStatus> status_;
+  bus::Reader<bus::EmergencyStop> estop_;
+  component::EstopLatch latch_;
+  /// Samples read before the first period (await_latched_estop()), with their source stamps.
+  std::vector<std::pair<bus::EmergencyStop, std::int64_t>> pending_estops_;
+  nlohmann::json estop_events_ = nlohmann::json::array();  ///< each change, for --report
   std::uint32_t status_every_ = 20;  ///< periods between two statuses (about 1 s)
   std::uint32_t status_seq_ = 0;
   std::optional<std::uint32_t> idle_from_;

@@ -6,6 +6,10 @@
 /// @system
 ///   in:  <robot>/wheel_cmd  (WheelCommand; QoS `lockstep` in lockstep, `radio` in real time)
 ///        <robot>/task       (Task, QoS `command`: only to see the idle task that ends the run)
+///        <robot>/emergency_stop (EmergencyStop, QoS `state`, latched: while engaged the wheels
+///                              get zero and every command is refused, from the period it is
+///                              seen in; checked at the start of every period and before every
+///                              command)
 ///   out: <robot>/clock        (Clock, QoS `command`: the time source in lockstep)
 ///        <robot>/encoders     (EncoderSample; QoS `lockstep` / `radio`)
 ///        <robot>/ground_truth (GroundTruth, QoS `telemetry`; the emulator only)

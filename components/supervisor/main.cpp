@@ -7,7 +7,10 @@
 // component's participant ("component@host") is discovered, at most --discovery-timeout-s.
 // In: <robot>/task_status (QoS command). Out: <robot>/task (QoS command, transient local), and
 // each step's end again on <robot>/task_status with source "supervisor" (a recorder gets it even
-// when the controller exits at once).
+// when the controller exits at once). In: <robot>/emergency_stop (QoS state, latched): while it
+// is engaged the running step fails with "emergency stop by <source>: <reason>" (published as
+// a FAILED task_status of the supervisor), the robot is sent an idle task in force at once, and
+// the supervisor exits 1; a task does not start while one is held.
 // The task file is loaded and validated before the participant exists; a malformed file exits
 // with 2 and "file:line: reason". Then it sends the steps (supervisor.hpp), logs one line per
 // step start and end, sends an idle task at the end, and exits 0 if every step succeeded, 1
@@ -27,6 +30,7 @@
 #include "wmr/bus/bus.hpp"
 #include "wmr/component/component.hpp"
 #include "wmr/component/convert.hpp"
+#include "wmr/component/estop.hpp"
 #include "wmr/config/cli_checks.hpp"
 #include "wmr/config/task_file.hpp"
 #include "wmr/util/format.hpp"
@@ -111,6 +115,14 @@ int supervise(wmr::component::Context& ctx, Options& o) {
                                              bus::qos::kCommand);
   bus::Reader<bus::TaskStatus> statuses(*ctx.participant, ctx.topic(bus::topics::kTaskStatus),
                                         bus::qos::kCommand);
+  bus::Reader<bus::EmergencyStop> estops(*ctx.participant, ctx.topic(bus::topics::kEmergencyStop),
+                                         ctx.qos(bus::topics::kEmergencyStop));
+  wmr::component::EstopLatch estop;
+  auto estop_engaged = [&] {
+    bus::EmergencyStop m;
+    while (estops.take(m)) estop.update(m);
+    return estop.engaged();
+  };
   const auto n = plan.steps.size();
   auto step_name = [&](std::uint32_t i) {
     const auto& s = plan.steps[i];
@@ -133,9 +145,14 @@ int supervise(wmr::component::Context& ctx, Options& o) {
   ctx.log->info("task '{}' from {}: {} steps, task id {}", plan.name, o.task_file, n, o.task_id);
   const auto wall_start = SteadyClock::now();
   std::vector<std::uint32_t> starts{0};
-  send(seq.first());
   bool timed_out = false;
-  while (!seq.done() && !wmr::component::stop_requested()) {
+  bool estopped = estop_engaged();
+  if (!estopped) send(seq.first());
+  while (!seq.done() && !wmr::component::stop_requested() && !estopped) {
+    if (estop_engaged()) {
+      estopped = true;
+      break;
+    }
     if (o.wall_timeout_s > 0.0 &&
         SteadyClock::now() - wall_start > std::chrono::duration<double>(o.wall_timeout_s)) {
       timed_out = true;
@@ -177,8 +194,24 @@ int supervise(wmr::component::Context& ctx, Options& o) {
     }
   }
   const double wall = std::chrono::duration<double>(SteadyClock::now() - wall_start).count();
+  if (estopped) {
+    // The running step fails with the stop's source and reason, for every reader of task_status.
+    bus::TaskStatus failed;
+    failed.robot.assign_truncated(ctx.options.robot);
+    failed.source = "supervisor";
+    failed.task_id = o.task_id;
+    failed.step = seq.current();
+    failed.stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                          std::chrono::system_clock::now().time_since_epoch())
+                          .count();
+    failed.period = starts.back();  // the supervisor does not follow the clock: the step's start
+    failed.state = bus::TaskState::kFailed;
+    failed.message.assign_truncated(estop.status());
+    (void)status_writer.write(failed);
+  }
   if (!seq.done()) {
-    // Interrupted or out of time: stop the robot now (an idle task in force from period 0).
+    // Interrupted, out of time or stopped: stop the robot now (an idle task in force from
+    // period 0).
     wmr::component::TaskHeader h;
     h.robot = ctx.options.robot;
     h.task_id = o.task_id;
@@ -187,7 +220,9 @@ int supervise(wmr::component::Context& ctx, Options& o) {
     h.start_period = 0;
     (void)tasks.write(wmr::component::idle_task(h));
     ctx.log->error("task '{}' {} during {} after {} s", plan.name,
-                   timed_out ? "timed out (--wall-timeout-s)" : "interrupted",
+                   estopped    ? "FAILED: " + estop.status()
+                   : timed_out ? std::string("timed out (--wall-timeout-s)")
+                               : std::string("interrupted"),
                    step_name(seq.current()), fixed(wall, 3));
   }
   // Let the last task and status reach their readers before the writers go: until every reliable

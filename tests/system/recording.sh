@@ -4,8 +4,13 @@
 #    control_state one per period, encoders = pose = wheel_cmd one per measured period: their seq
 #    gaps are exactly the radio's lost reports), and self-describing metadata;
 # 2. wmr-recording info and export --csv (row counts = samples);
-# 3. wmr-replay on another domain, recorded again by wmr-recorder: the same rows;
+# 3. wmr-replay --with-commands on another domain (no robot there), recorded again by
+#    wmr-recorder: the same rows;
 # 3b. wmr-replay stops at SIGINT during a long gap between samples;
+# 3c. replay is safe by default (docs/SECURITY.md): without --with-commands the command topics
+#     (wheel_cmd, task, clock, emergency_stop) are not published — re-recorded: those tables
+#     empty, every other row equal; --topics naming one is refused (exit 2); --with-commands with
+#     a robot on the domain is refused (exit 2) and publishes nothing;
 # 4. bad input: not a recording, unknown topic, an existing --record file, a bad --rate.
 #   recording.sh BIN_DIR DOMAIN TASK_FILE
 set -uo pipefail
@@ -88,8 +93,8 @@ head -1 "$WORK/csv/mario/pose.csv" | grep -q '^recv_ns,robot,seq,stamp_ns,x,y,th
 # 3. replay → record again (lockstep readers: reliable, keep all), compare every row
 "$BIN/wmr-recorder" --mode lockstep --domain "$DOMAIN" --out "$WORK/b.db" > "$WORK/rec_b.log" 2>&1 &
 REC_PID=$!
-"$BIN/wmr-replay" "$WORK/a.db" --domain "$DOMAIN" --rate 5 --wait-readers 1 > "$WORK/replay.log" \
-  2>&1 || { cat "$WORK/replay.log" >&2; fail "wmr-replay failed"; }
+"$BIN/wmr-replay" "$WORK/a.db" --domain "$DOMAIN" --rate 5 --wait-readers 1 --with-commands \
+  > "$WORK/replay.log" 2>&1 || { cat "$WORK/replay.log" >&2; fail "wmr-replay failed"; }
 # No sleep: wmr-replay exits 0 only once the recorder acknowledged every sample (reliable readers),
 # and the recorder takes what it holds before it closes the file.
 kill -INT "$REC_PID"
@@ -137,6 +142,56 @@ fi
 wait "$GAP_PID"
 grep -q "interrupted" "$WORK/gap.log" || { cat "$WORK/gap.log" >&2; fail "replay: no 'interrupted'"; }
 echo "replay: interrupted during an hour-long gap"
+
+# 3c. safe by default: the command topics stay off the bus unless asked for.
+"$BIN/wmr-recorder" --mode lockstep --domain "$DOMAIN" --out "$WORK/c.db" > "$WORK/rec_c.log" 2>&1 &
+REC_PID=$!
+"$BIN/wmr-replay" "$WORK/a.db" --domain "$DOMAIN" --rate 5 --wait-readers 1 > "$WORK/replay_c.log" \
+  2>&1 || { cat "$WORK/replay_c.log" >&2; fail "wmr-replay (no commands) failed"; }
+kill -INT "$REC_PID"
+wait "$REC_PID" || { cat "$WORK/rec_c.log" >&2; fail "the third recorder failed"; }
+REC_PID=""
+"$PY" - "$WORK/a.db" "$WORK/c.db" <<'PY' || { cat "$WORK/replay_c.log" >&2; fail "replay without --with-commands"; }
+import sys as _sys
+def check(ok, *why):
+    if not ok:
+        _sys.exit("FAIL: " + " ".join(str(w) for w in why))
+import sqlite3, sys
+a, c = (sqlite3.connect(f) for f in sys.argv[1:3])
+commands = {"wheel_cmd", "task", "clock", "emergency_stop"}
+tables = [r[0] for r in a.execute("select table_name from topics")]
+check({t.split("/")[1] for t in tables} >= commands, tables)
+for t in tables:
+    cols = [r[1] for r in a.execute(f'pragma table_info("{t}")')][1:]
+    q = f'select {", ".join(chr(34) + x + chr(34) for x in cols)} from "{t}" order by rowid'
+    ra, rc = a.execute(q).fetchall(), c.execute(q).fetchall()
+    if t.split("/")[1] in commands:
+        check(rc == [], t, "replayed without --with-commands:", len(rc), "rows")
+    else:
+        check(ra == rc, t, len(ra), "recorded,", len(rc), "replayed")
+check(sum(a.execute(f'select count(*) from "mario/{t}"').fetchone()[0] for t in commands) > 0,
+      "the recording has no command samples: nothing was tested")
+print("replay without --with-commands: command topics left out, every other row equal")
+PY
+"$BIN/wmr-replay" "$WORK/a.db" --domain "$DOMAIN" --topics wheel_cmd > "$WORK/replay_t.log" 2>&1
+rc=$?
+[[ $rc -eq 2 ]] || { cat "$WORK/replay_t.log" >&2; fail "--topics wheel_cmd without --with-commands: exit $rc, expected 2"; }
+# A (lockstep, waiting) robot on the domain: --with-commands refused, nothing published.
+"$BIN/wmr-robot" --domain "$DOMAIN" --mode lockstep --match-timeout 60 > "$WORK/robot.log" 2>&1 &
+ROBOT_PID=$!
+"$BIN/wmr-recorder" --mode realtime --domain "$DOMAIN" --out "$WORK/d.db" > "$WORK/rec_d.log" 2>&1 &
+REC_PID=$!
+for _ in $(seq 200); do grep -q "recording" "$WORK/rec_d.log" && break; sleep 0.05; done
+"$BIN/wmr-replay" "$WORK/a.db" --domain "$DOMAIN" --with-commands --discovery-s 10 \
+  > "$WORK/replay_r.log" 2>&1
+rc=$?
+kill -INT "$REC_PID"; wait "$REC_PID"; REC_PID=""
+kill -TERM "$ROBOT_PID"; wait "$ROBOT_PID"
+[[ $rc -eq 2 ]] || { cat "$WORK/replay_r.log" >&2; fail "--with-commands with a robot on the domain: exit $rc, expected 2"; }
+grep -q "wmr-robot" "$WORK/replay_r.log" || { cat "$WORK/replay_r.log" >&2; fail "the refusal does not name the robot"; }
+n=$("$PY" -c "import sqlite3,sys; print(sqlite3.connect(sys.argv[1]).execute(\"select sum(samples) from topics where table_name not like '%/robot_status'\").fetchone()[0])" "$WORK/d.db")
+[[ "$n" == 0 ]] || fail "the refused replay published $n samples"
+echo "replay: command topics only with --with-commands, refused with a robot on the domain"
 
 # 4. bad input
 out=$("$BIN/wmr-recording" info /etc/hostname 2>&1); rc=$?

@@ -32,6 +32,7 @@ TOPIC_FILES = {
     "pose": ("pose", "lockstep"), "reference": ("reference_sample", "lockstep"),
     "task": ("task", "command"), "task_status": ("task_status", "command"),
     "wheel_cmd": ("wheel_command", "lockstep"), "robot_status": ("robot_status", "command"),
+    "emergency_stop": ("emergency_stop", "command"),
 }
 
 

@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
     check<bus::WheelCommand>(rec, robot, "wheel_cmd");
     check<bus::EncoderSample>(rec, robot, "encoders");
     check<bus::RobotStatus>(rec, robot, "robot_status");
+    check<bus::EmergencyStop>(rec, robot, "emergency_stop");
   } catch (const std::exception& e) {
     std::cerr << "wmr-recording-check: " << e.what() << "\n";
     return 2;

@@ -7,8 +7,13 @@
 // Each topic is written on its recorded name with the QoS profile it was recorded with; samples
 // go out in the order they were received, sample i at t0 + (recv_ns_i − recv_ns_0) / R.
 // --wait-readers N: first wait (at most --wait-timeout-s) until every topic has N readers, then
-// --settle-s more (so that the readers' side of discovery is done too). Exit: 0 all sent, 1 a
-// write failed, 2 bad input (not a recording, unknown topic, bad rate).
+// --settle-s more (so that the readers' side of discovery is done too).
+// Safe by default (docs/SECURITY.md): the command topics (TopicInfo::command: wheel_cmd, task,
+// clock, emergency_stop) are left out unless --with-commands; with it, the replay first watches
+// discovery for --discovery-s (ending early as soon as one shows up) and refuses (exit 2) when a
+// robot process ("wmr-robot", "robot@host") is on the domain: a recording must never drive a
+// live robot. Exit: 0 all sent, 1 a write failed, 2 bad input (not a recording, unknown topic,
+// bad rate, a command topic named without --with-commands) or refused.
 
 #include <spdlog/spdlog.h>
 
@@ -37,7 +42,29 @@ struct Options {
   int wait_readers = 0;
   double wait_timeout_s = 10.0;
   double settle_s = 0.3;
+  bool with_commands = false;
+  double discovery_s = 1.0;
 };
+
+bool is_command(const telemetry::TopicSummary& s) {
+  const bus::TopicInfo* t = bus::find_topic(s.topic);
+  return t == nullptr || t->command;  // an unknown topic: not known to be harmless
+}
+
+/// With --with-commands: no robot may be on the domain. Watches discovery for `wait_s` (a
+/// robot found ends it at once). Returns the robots' participant names (empty: none seen).
+std::vector<std::string> robots_on_domain(const bus::Participant& p, double wait_s) {
+  const auto until = SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
+                                              std::chrono::duration<double>(wait_s));
+  for (;;) {
+    std::vector<std::string> robots;
+    for (const auto& name : p.remote_participants())
+      if (wmr::component::is_robot_participant(name)) robots.push_back(name);
+    if (!robots.empty() || SteadyClock::now() >= until || wmr::component::stop_requested())
+      return robots;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
 
 /// One topic: its samples and a writer for them.
 class Track {
@@ -101,9 +128,34 @@ int replay(wmr::component::Context& ctx, const Options& o) {
                                   "; recorded: " + list);
     }
   }
+  std::string left_out;
+  for (const auto& s : rec.topics()) {
+    if (!is_command(s) || !chosen(o.topics, s) || o.with_commands) continue;
+    if (!o.topics.empty()) {
+      throw std::invalid_argument("--topics: " + s.table +
+                                  " is a command topic: replaying it needs --with-commands");
+    }
+    left_out += (left_out.empty() ? "" : ", ") + s.table;
+  }
+  if (!left_out.empty()) {
+    ctx.log->info("command topics left out (--with-commands replays them): {}", left_out);
+  }
+  if (o.with_commands) {
+    const auto robots = robots_on_domain(*ctx.participant, o.discovery_s);
+    if (!robots.empty()) {
+      std::string names;
+      for (const auto& r : robots) names += (names.empty() ? "" : ", ") + r;
+      ctx.log->error(
+          "--with-commands refused: a live robot is on domain {} ({}); replaying wheel_cmd, "
+          "task, clock or emergency_stop would drive it. Replay on another --domain, or without "
+          "--with-commands",
+          ctx.options.domain, names);
+      return 2;
+    }
+  }
   std::vector<std::unique_ptr<Track>> tracks;
   for (const auto& s : rec.topics()) {
-    if (!chosen(o.topics, s)) continue;
+    if (!chosen(o.topics, s) || (is_command(s) && !o.with_commands)) continue;
     tracks.push_back(bus::dispatch(kind_of(s), [&]<class T>() -> std::unique_ptr<Track> {
       return std::make_unique<TypedTrack<T>>(*ctx.participant, rec, s);
     }));
@@ -197,6 +249,13 @@ int main(int argc, char** argv) {
             ->capture_default_str()
             ->check(wmr::config::cli::seconds());
         app.add_option("--settle-s", o.settle_s, "then this long more")
+            ->capture_default_str()
+            ->check(wmr::config::cli::seconds());
+        app.add_flag("--with-commands", o.with_commands,
+                     "also replay the command topics (wheel_cmd, task, clock, emergency_stop); "
+                     "refused when a robot is on the domain");
+        app.add_option("--discovery-s", o.discovery_s,
+                       "--with-commands: watch discovery this long for a robot first")
             ->capture_default_str()
             ->check(wmr::config::cli::seconds());
       },

@@ -271,8 +271,8 @@ Rebuilt rebuild(const fs::path& file, const std::string& robot, const task::Plan
       return std::make_pair(a.msg.period, a.msg.seq) < std::make_pair(b.msg.period, b.msg.seq);
     });
     const bus::RobotStatus& m = last->msg;
-    r.guard = {m.accepted,        m.non_finite, m.out_of_range,
-               m.out_of_sequence, m.stale,      m.watchdog_stops};
+    r.guard = {m.accepted, m.non_finite,     m.out_of_range, m.out_of_sequence,
+               m.stale,    m.watchdog_stops, m.estopped,     m.limited};
   }
   return out;
 }

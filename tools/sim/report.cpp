@@ -40,7 +40,9 @@ nlohmann::json guard_json(const robot::GuardCounters& g) {
           {"out_of_range", g.out_of_range},
           {"out_of_sequence", g.out_of_sequence},
           {"stale", g.stale},
-          {"watchdog_stops", g.watchdog_stops}};
+          {"watchdog_stops", g.watchdog_stops},
+          {"estopped", g.estopped},
+          {"limited", g.limited}};
 }
 
 std::string fmt(const char* f, double v) {
@@ -83,6 +85,8 @@ nlohmann::json to_json(const sim::RunResult& r) {
           {"odometry_error_m", m.odometry_error_m},
           {"frames_lost", m.frames_lost},
           {"guard", guard_json(r.guard)},
+          {"wheel_peaks",
+           {{"accel_radps2", r.wheel_peaks.accel_radps2}, {"jerk_radps3", r.wheel_peaks.jerk_radps3}}},
           {"steps", steps}};
 }
 

@@ -16,7 +16,7 @@ sim::RunResult result_with_guard(const robot::GuardCounters& g) {
 }
 
 TEST(Report, GuardCountersAreInTheJsonByKind) {
-  const auto j = to_json(result_with_guard({5, 1, 2, 3, 400, 97}));
+  const auto j = to_json(result_with_guard({5, 1, 2, 3, 400, 97, 0, 0}));
   ASSERT_TRUE(j.contains("guard")) << j.dump();
   const auto& g = j["guard"];
   EXPECT_EQ(g["accepted"], 5u);
@@ -29,13 +29,13 @@ TEST(Report, GuardCountersAreInTheJsonByKind) {
 }
 
 TEST(Report, TheTableShowsRefusalsAndSaysWhichKind) {
-  const auto t = table({result_with_guard({5, 1, 2, 3, 400, 97})});
+  const auto t = table({result_with_guard({5, 1, 2, 3, 400, 97, 0, 0})});
   EXPECT_NE(t.find("refused"), std::string::npos) << t;
   EXPECT_NE(t.find("the robot refused 406 of 411 commands (stale 400, out of sequence 3, out of "
                    "range 2, non-finite 1); its watchdog stopped the wheels in 97 periods"),
             std::string::npos)
       << t;
-  const auto clean = table({result_with_guard({100, 0, 0, 0, 0, 0})});
+  const auto clean = table({result_with_guard({100, 0, 0, 0, 0, 0, 0, 0})});
   EXPECT_EQ(clean.find("the robot refused"), std::string::npos) << clean;
 }
 

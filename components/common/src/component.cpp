@@ -56,6 +56,14 @@ std::uint32_t parse_domain(std::string_view text, std::string_view what) {
   return value;
 }
 
+bool is_robot_participant(std::string_view name) {
+  return name == "wmr-robot" || name.starts_with("robot@");
+}
+
+bool is_estop_participant(std::string_view name) {
+  return name == "wmr-estop" || name.starts_with("estop@");
+}
+
 std::vector<std::string> split_list(std::string_view text) {
   std::vector<std::string> out;
   std::size_t start = 0;

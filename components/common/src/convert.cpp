@@ -163,6 +163,8 @@ bus::RobotStatus to_status(std::string_view robot, std::uint32_t seq, std::uint3
   m.out_of_sequence = guard.out_of_sequence;
   m.stale = guard.stale;
   m.watchdog_stops = guard.watchdog_stops;
+  m.estopped = guard.estopped;
+  m.limited = guard.limited;
   const robot::LinkCounters& c = link.counters;
   m.frames_rx = c.frames_rx;
   m.frames_tx = c.frames_tx;

@@ -208,7 +208,7 @@ TEST(ComponentConvert, PoseReferenceWheelsAndControlState) {
 }
 
 TEST(ComponentConvert, RobotStatusCarriesEveryGuardAndLinkCounter) {
-  robot::GuardCounters g{1, 2, 3, 4, 5, 6};
+  robot::GuardCounters g{1, 2, 3, 4, 5, 6, 7, 8};
   robot::LinkStatus l;
   l.state = robot::LinkState::kDown;
   l.reason = "device /dev/ttyUSB0: hung up (EIO)" + std::string(200, '!');
@@ -224,9 +224,9 @@ TEST(ComponentConvert, RobotStatusCarriesEveryGuardAndLinkCounter) {
   EXPECT_EQ(m.link_state, bus::kLinkDown);
   EXPECT_EQ(m.link_reason.view().substr(0, 34), "device /dev/ttyUSB0: hung up (EIO)");
   EXPECT_EQ(m.link_reason.view().size(), bus::kLinkReasonMax) << "cut, not refused";
-  const std::uint64_t guard[] = {m.accepted,        m.non_finite, m.out_of_range,
-                                 m.out_of_sequence, m.stale,      m.watchdog_stops};
-  for (std::uint64_t i = 0; i < 6; ++i) EXPECT_EQ(guard[i], i + 1);
+  const std::uint64_t guard[] = {m.accepted, m.non_finite,     m.out_of_range, m.out_of_sequence,
+                                 m.stale,    m.watchdog_stops, m.estopped,     m.limited};
+  for (std::uint64_t i = 0; i < 8; ++i) EXPECT_EQ(guard[i], i + 1);
   const std::uint64_t link[] = {
       m.frames_rx, m.frames_tx,  m.bytes_rx,    m.bytes_tx,   m.crc_errors, m.bad_frames, m.resyncs,
       m.seq_gaps,  m.duplicates, m.frames_lost, m.superseded, m.link_downs, m.reconnects};

@@ -105,3 +105,17 @@ TEST_F(RunMainRefuses, ALogLevelTypo) {
 
 }  // namespace
 }  // namespace wmr::component
+
+namespace wmr::component {
+TEST(RobotParticipant, NamesOfRobotProcessesOnly) {
+  EXPECT_TRUE(is_robot_participant("wmr-robot"));
+  EXPECT_TRUE(is_robot_participant("robot@robot_pc"));
+  EXPECT_FALSE(is_robot_participant("wmr-robot-probe"));
+  EXPECT_FALSE(is_robot_participant("controller@desk"));
+  EXPECT_FALSE(is_robot_participant("wmr-replay"));
+  EXPECT_FALSE(is_robot_participant("robotics@lab"));
+  EXPECT_TRUE(is_estop_participant("wmr-estop"));
+  EXPECT_TRUE(is_estop_participant("estop@console"));
+  EXPECT_FALSE(is_estop_participant("wmr-robot"));
+}
+}  // namespace wmr::component

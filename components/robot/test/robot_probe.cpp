@@ -16,6 +16,11 @@
 // the last valid seq, what it sent by expected verdict, and the ground truth (seq, v, ω). The test
 // compares that with the robot's --report. Exit 0 when the plan was played, 1 on a time-out, 2 on
 // bad options.
+//
+//   wmr-robot-probe --steady --out FILE [--periods N]
+// A well-behaved controller instead (test robot_estop.sh): answers every clock{k} (the newest,
+// once per period) with seq k and (2.0, 1.5) rad/s, no warm-up, for N periods after the first
+// (or until SIGTERM), and writes the ground truth it saw to FILE (JSON, as above).
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -38,6 +43,7 @@ using namespace wmr;
 using std::chrono::steady_clock;
 
 struct Options {
+  bool steady = false;
   std::string out;
   std::uint32_t periods = 32;
   double timeout_s = 30.0;
@@ -77,7 +83,55 @@ std::optional<Planned> plan(std::uint32_t i, std::uint32_t k, double max_speed) 
   }
 }
 
+nlohmann::json truth_json(const std::map<std::uint32_t, bus::GroundTruth>& gt) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& [seq, t] : gt) rows.push_back({seq, t.v, t.omega, t.x, t.y, t.theta});
+  return rows;  // [seq, v, ω, x, y, θ]
+}
+
+/// --steady: a controller that answers every clock with a valid command.
+int steady(component::Context& ctx, const Options& o) {
+  bus::Reader<bus::Clock> clock(*ctx.participant, ctx.topic(bus::topics::kClock),
+                                bus::qos::kCommand);
+  bus::Reader<bus::GroundTruth> truth(*ctx.participant, ctx.topic(bus::topics::kGroundTruth),
+                                      bus::qos::kTelemetry);
+  bus::Writer<bus::WheelCommand> wheel_cmd(*ctx.participant, ctx.topic(bus::topics::kWheelCmd),
+                                           ctx.link_qos());
+  std::optional<std::uint32_t> first;
+  std::optional<std::uint32_t> answered;
+  std::map<std::uint32_t, bus::GroundTruth> gt;
+  bus::Clock c;
+  bus::GroundTruth g;
+  std::uint32_t sent = 0;
+  while (!component::stop_requested()) {
+    std::optional<std::uint32_t> newest;
+    while (clock.take(c)) newest = std::max(newest.value_or(c.step), c.step);
+    while (truth.take(g)) gt[g.seq] = g;
+    if (newest && (!answered || *newest > *answered)) {
+      const std::uint32_t k = *newest;
+      if (!first) first = k;
+      if (k - *first >= o.periods) break;
+      wheel_cmd.write(component::to_wheel_command(
+          ctx.options.robot, k, component::period_stamp_ns(k, ctx.run_config.period_s),
+          {2.0, 1.5}));
+      ++sent;
+      answered = k;
+    }
+    clock.wait(std::chrono::milliseconds(5));
+  }
+  nlohmann::json j;
+  j["first_clock"] = first ? nlohmann::json(*first) : nlohmann::json();
+  j["sent"] = sent;
+  j["ground_truth"] = truth_json(gt);
+  std::ofstream f(o.out);
+  f << j.dump(1) << "\n";
+  if (!f) throw std::runtime_error("--out " + o.out + ": cannot write");
+  ctx.log->info("steady: {} commands sent", sent);
+  return 0;
+}
+
 int run(component::Context& ctx, const Options& o) {
+  if (o.steady) return steady(ctx, o);
   if (ctx.options.mode != component::Mode::kRealtime) {
     throw std::invalid_argument("--mode " + std::string(component::to_string(ctx.options.mode)) +
                                 ": the probe plays against a real-time robot (--mode realtime)");
@@ -190,6 +244,7 @@ int main(int argc, char** argv) {
         app.add_option("--out", o.out, "JSON file of what was sent and seen")->required();
         app.add_option("--periods", o.periods, "periods to play (≥ 22)")->capture_default_str();
         app.add_option("--timeout", o.timeout_s, "s for the whole plan")->capture_default_str();
+        app.add_flag("--steady", o.steady, "a valid command every period (see the file comment)");
       },
       [&](component::Context& ctx) { return run(ctx, o); });
 }

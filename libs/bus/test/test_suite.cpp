@@ -51,6 +51,7 @@ TEST(BusSuite, EveryTopicTypeArrivesFieldByField) {
   round_trip<TaskStatus>(*pub, *sub, "task_status");
   round_trip<Clock>(*pub, *sub, "clock");
   round_trip<RobotStatus>(*pub, *sub, "robot_status");
+  round_trip<EmergencyStop>(*pub, *sub, "emergency_stop");
 }
 
 TEST(BusSuite, KeyedInstancesAreKeptApart) {

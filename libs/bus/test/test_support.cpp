@@ -242,6 +242,12 @@ RobotStatus make_sample<RobotStatus>(int i) {
   m.out_of_sequence = u64(i, 11);
   m.stale = u64(i, 12);
   m.watchdog_stops = u64(i, 13);
+  m.estopped = u64(i, 27);
+  m.limited = u64(i, 28);
+  m.estop_engaged = true;
+  m.estop_period = u(i, 29);
+  m.estop_seq = u(i, 30);
+  m.estop_source = "estop@bench-" + std::to_string(i);
   m.frames_rx = u64(i, 14);
   m.frames_tx = u64(i, 15);
   m.bytes_rx = u64(i, 16);
@@ -255,6 +261,18 @@ RobotStatus make_sample<RobotStatus>(int i) {
   m.superseded = u64(i, 24);
   m.link_downs = u64(i, 25);
   m.reconnects = 0x8000'0000'0000'0000ULL + u64(i, 26);  // the top bit: unsigned end to end
+  return m;
+}
+
+template <>
+EmergencyStop make_sample<EmergencyStop>(int i) {
+  EmergencyStop m;
+  m.robot = "mario";
+  m.engaged = true;
+  m.seq = u(i, 1);
+  m.stamp_ns = stamp(i);
+  m.source = "estop@operator-" + std::to_string(i);
+  m.reason = "person in the arena (" + std::to_string(i) + ")";
   return m;
 }
 

@@ -65,6 +65,21 @@ TEST(BusMessages, TopicTableSaysWhichTopicsArePerPeriod) {
   EXPECT_EQ(topic_name("mario", topics::kRobotStatus), "mario/robot_status");
 }
 
+TEST(BusMessages, TopicTableSaysWhichTopicsAreCommands) {
+  std::set<std::string_view> commands;
+  for (const auto& t : kTopicTable)
+    if (t.command) commands.insert(t.suffix);
+  EXPECT_EQ(commands, (std::set<std::string_view>{topics::kWheelCmd, topics::kTask, topics::kClock,
+                                                  topics::kEmergencyStop}));
+  const TopicInfo* estop = find_topic(topics::kEmergencyStop);
+  ASSERT_NE(estop, nullptr);
+  EXPECT_EQ(estop->kind, MessageKind::kEmergencyStop);
+  EXPECT_EQ(estop->profile, qos::kState) << "latched: a late-joining robot gets it";
+  EXPECT_FALSE(estop->per_period);
+  EXPECT_EQ(find_topic("nope"), nullptr);
+  EXPECT_EQ(type_name(MessageKind::kEmergencyStop), "wmr::msg::EmergencyStop");
+}
+
 TEST(BusMessages, DifferencesNameTheField) {
   const Task a = make_sample<Task>(1);
   Task b = a;

@@ -37,6 +37,11 @@ const std::map<std::string, Setter>& setters() {
          }
          c.watchdog_periods = static_cast<int>(v);
        }},
+      // Robot-side wheel limits (robot::WheelLimiter; 0: no limit).
+      {"wheel_limits.max_accel_radps2",
+       [](RunConfig& c, double v) { c.wheel_limits.max_accel_radps2 = v; }},
+      {"wheel_limits.max_jerk_radps3",
+       [](RunConfig& c, double v) { c.wheel_limits.max_jerk_radps3 = v; }},
       {"radio",
        [](RunConfig& c, double v) {
          if (!as_bool(v)) {

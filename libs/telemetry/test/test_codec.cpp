@@ -167,6 +167,12 @@ bus::RobotStatus sample_status() {
   s.out_of_sequence = 103;
   s.stale = 104;
   s.watchdog_stops = 105;
+  s.estopped = 118;
+  s.limited = 119;
+  s.estop_engaged = true;
+  s.estop_period = 120;
+  s.estop_seq = 121;
+  s.estop_source = "estop@console";
   s.frames_rx = 106;
   s.frames_tx = 107;
   s.bytes_rx = 108;
@@ -191,6 +197,10 @@ TEST(Codec, RobotStatusColumnsAreTheIdlFields) {
                                         "accepted",     "non_finite",
                                         "out_of_range", "out_of_sequence",
                                         "stale",        "watchdog_stops",
+                                        "estopped",     "limited",
+                                        "estop_engaged", "estop_period",
+                                        "estop_seq",
+                                        "estop_source",
                                         "frames_rx",    "frames_tx",
                                         "bytes_rx",     "bytes_tx",
                                         "crc_errors",   "bad_frames",
@@ -204,7 +214,8 @@ TEST(Codec, RobotStatusColumnsAreTheIdlFields) {
   EXPECT_EQ(names, idl);
   for (const auto& c : cols) {
     const bool text =
-        c.name == "robot" || c.name == "driver" || c.name == "device" || c.name == "link_reason";
+        c.name == "robot" || c.name == "driver" || c.name == "device" || c.name == "link_reason" ||
+        c.name == "estop_source";
     EXPECT_EQ(c.type, text ? ColumnType::kText : ColumnType::kInteger) << c.name;
   }
 }

@@ -30,6 +30,8 @@ std::string_view to_string(CommandVerdict v) {
       return "out_of_sequence";
     case CommandVerdict::kStale:
       return "stale";
+    case CommandVerdict::kEstopped:
+      return "estopped";
   }
   return "unknown";
 }
@@ -51,6 +53,7 @@ void RobotCoreConfig::validate() const {
   require(std::isfinite(board_watchdog_s) && board_watchdog_s >= 0.0, "board_watchdog_s",
           board_watchdog_s, "a time >= 0 s (0: no board watchdog)");
   guard.validate();
+  limiter.validate();
 }
 
 namespace {
@@ -76,6 +79,7 @@ RobotCore::RobotCore(std::unique_ptr<WheelDriver> driver, const RobotCoreConfig&
                      std::uint32_t first_period)
     : config_((config.validate(), config)),
       driver_(std::move(driver)),
+      limiter_(config_.limiter, config_.period_s),
       first_period_(first_period),
       period_(first_period),
       last_accepted_period_(first_period) {  // the watchdog counts from the first period
@@ -128,7 +132,7 @@ CommandVerdict RobotCore::receive_command(std::uint32_t seq, const WheelSpeeds& 
       held_ = wheels;
       commanded_ = true;
       ++counters_.accepted;
-      driver_->write(wheels, sent_at_s);
+      hand_to_driver(wheels, sent_at_s);
       break;
     case CommandVerdict::kNonFinite:
       ++counters_.non_finite;
@@ -142,11 +146,15 @@ CommandVerdict RobotCore::receive_command(std::uint32_t seq, const WheelSpeeds& 
     case CommandVerdict::kStale:
       ++counters_.stale;
       break;
+    case CommandVerdict::kEstopped:
+      ++counters_.estopped;
+      break;
   }
   return v;
 }
 
 CommandVerdict RobotCore::judge(std::uint32_t seq, const WheelSpeeds& w) const {
+  if (estop_) return CommandVerdict::kEstopped;  // before the guard: nothing else counts
   if (!std::isfinite(w.right) || !std::isfinite(w.left)) return CommandVerdict::kNonFinite;
   const double max = config_.guard.max_wheel_speed_radps;
   if (std::abs(w.right) > max || std::abs(w.left) > max) return CommandVerdict::kOutOfRange;
@@ -155,16 +163,41 @@ CommandVerdict RobotCore::judge(std::uint32_t seq, const WheelSpeeds& w) const {
   return CommandVerdict::kAccepted;
 }
 
+void RobotCore::set_emergency_stop(bool engaged) {
+  if (engaged == estop_.has_value()) return;
+  if (engaged) {
+    estop_ = period_;
+  } else {
+    estop_.reset();
+    last_accepted_period_ = period_;  // the watchdog counts from the release
+  }
+  held_ = {};
+  limiter_.reset();
+}
+
+void RobotCore::hand_to_driver(const WheelSpeeds& wheels, double at_s) {
+  const WheelSpeeds out = limiter_.apply(wheels);
+  if (limiter_.acted()) ++counters_.limited;
+  driver_->write(out, at_s);
+}
+
 void RobotCore::end_period(std::optional<double> now_s) {
   watchdog_stopped_ = false;
-  if (!commanded_) {
+  const double at = now_s.value_or(hand_over_s_);
+  if (estop_) {
+    // The emergency stop: zero, past the limiter (a stop is never rate-limited).
+    driver_->write({}, at);
+  } else if (!commanded_) {
     if (period_ - last_accepted_period_ >=
         static_cast<std::uint32_t>(config_.guard.watchdog_periods)) {
       held_ = {};
       watchdog_stopped_ = true;
       ++counters_.watchdog_stops;
+      limiter_.reset();
+      driver_->write(held_, at);
+    } else {
+      hand_to_driver(held_, at);
     }
-    driver_->write(held_, now_s.value_or(hand_over_s_));
   }
   ++period_;
   driver_->finish_period(now_s.value_or(time_s()));

@@ -46,6 +46,7 @@ void RunConfig::validate() const {
   if (downlink) downlink->validate();
   require(watchdog_periods >= 1 && watchdog_periods <= 1000, "watchdog_periods", watchdog_periods,
           "1..1000 periods");
+  wheel_limits.validate();
   check_link_budget(*this);
 }
 
@@ -119,6 +120,7 @@ robot::RobotCoreConfig robot_config(const RunConfig& c) {
   r.encoder_frame_bytes = c.encoder_frame_bytes;
   r.command_frame_bytes = c.command_frame_bytes;
   r.guard.watchdog_periods = c.watchdog_periods;
+  r.limiter = c.wheel_limits;
   return r;
 }
 
@@ -199,6 +201,7 @@ RunResult run(const Plan& plan, const RunConfig& config) {
   result.metrics = compute_metrics(plan, result.trace, ts);
   result.metrics.frames_lost = robot.frames_lost();
   result.guard = robot.counters();
+  result.wheel_peaks = robot.limiter().target_peaks();
   return result;
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <vector>
 
 #include "wmr/robot/robot_core.hpp"
 
@@ -88,6 +89,80 @@ TEST(RobotCore, ContinuesTheNumberingOfAReplacedRobot) {
   r.end_period();
   EXPECT_EQ(r.counters().watchdog_stops, 1u);
   EXPECT_EQ(r.emulator().wheel_speeds(), WheelSpeeds{});
+}
+
+TEST(RobotCore, EmergencyStopHoldsTheWheelsAtZeroFromThePeriodItIsSeenIn) {
+  RobotCore r(ideal(), {});
+  for (int k = 0; k < 3; ++k) period(r, {5.0, 5.0});
+  ASSERT_EQ(r.emulator().wheel_speeds(), (WheelSpeeds{5.0, 5.0}));
+  r.set_emergency_stop(true);  // at the start of period 3, before the guard
+  EXPECT_EQ(r.emergency_stop_period(), 3u);
+  const auto rep = r.begin_period();
+  EXPECT_EQ(r.receive_command(rep.period, {5.0, 5.0}, *rep.delivered_at_s),
+            CommandVerdict::kEstopped);
+  r.end_period();
+  EXPECT_EQ(r.emulator().wheel_speeds(), WheelSpeeds{}) << "zero within the period";
+  const Pose2 stopped = r.emulator().true_pose();
+  for (int k = 0; k < 10; ++k) period(r, {5.0, 5.0});  // the controller keeps sending
+  EXPECT_EQ(r.emulator().true_pose(), stopped) << "no motion while engaged";
+  const GuardCounters& c = r.counters();
+  EXPECT_EQ(c.estopped, 11u);
+  EXPECT_EQ(c.accepted, 3u);
+  EXPECT_EQ(c.watchdog_stops, 0u) << "the stop is the estop's, not the watchdog's";
+  EXPECT_EQ(to_string(CommandVerdict::kEstopped), "estopped");
+  // Released: commands are judged again; the watchdog counts from the release.
+  r.set_emergency_stop(false);
+  EXPECT_FALSE(r.emergency_stopped());
+  period(r, {5.0, 5.0});
+  EXPECT_EQ(c.accepted, 4u);
+  EXPECT_EQ(r.emulator().wheel_speeds(), (WheelSpeeds{5.0, 5.0}));
+  EXPECT_NE(r.emulator().true_pose(), stopped);
+}
+
+TEST(RobotCore, TheLimiterSitsBetweenTheGuardAndTheDriver) {
+  RobotCoreConfig cfg = ideal();
+  cfg.limiter.max_accel_radps2 = 100.0;  // 5 rad/s a period
+  cfg.limiter.max_jerk_radps3 = 0.0;
+  RobotCore r(cfg, {});
+  std::vector<double> applied;
+  for (int k = 0; k < 4; ++k) {
+    period(r, {-20.0, -20.0});
+    applied.push_back(r.emulator().wheel_speeds().right);
+  }
+  EXPECT_EQ(applied, (std::vector<double>{-5.0, -10.0, -15.0, -20.0}));
+  applied.clear();
+  for (int k = 0; k < 9; ++k) {
+    period(r, {20.0, 20.0});
+    applied.push_back(r.emulator().wheel_speeds().right);
+  }
+  EXPECT_EQ(applied, (std::vector<double>{-15, -10, -5, 0, 5, 10, 15, 20, 20}))
+      << "the -20 -> +20 step takes 8 periods";
+  EXPECT_EQ(r.counters().limited, 3u + 7u);
+  EXPECT_EQ(r.counters().accepted, 13u) << "limited, not refused";
+  // The held command keeps ramping in periods without a command; a safety stop is not limited.
+  period(r, {-20.0, -20.0});
+  EXPECT_EQ(r.emulator().wheel_speeds().right, 15.0);
+  (void)r.begin_period();
+  r.end_period();
+  EXPECT_EQ(r.emulator().wheel_speeds().right, 10.0) << "the held -20, still limited";
+  r.set_emergency_stop(true);
+  (void)r.begin_period();
+  r.end_period();
+  EXPECT_EQ(r.emulator().wheel_speeds(), WheelSpeeds{}) << "the stop bypasses the limiter";
+  r.set_emergency_stop(false);
+  period(r, {20.0, 20.0});
+  EXPECT_EQ(r.emulator().wheel_speeds().right, 5.0) << "from rest after the release";
+}
+
+TEST(RobotCore, BadLimiterConfigIsRefusedByName) {
+  RobotCoreConfig c = ideal();
+  c.limiter.max_accel_radps2 = -3.0;
+  try {
+    RobotCore r(c, {});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("max_accel_radps2 = -3"), std::string::npos) << e.what();
+  }
 }
 
 TEST(RobotCore, InvalidConfigNamesTheValue) {

@@ -61,6 +61,12 @@ struct CommonOptions {
 /// "a,b,c" → {"a", "b", "c"} (empty items dropped, spaces trimmed).
 std::vector<std::string> split_list(std::string_view text);
 
+/// True for the participant name of a robot process: "wmr-robot" (started by hand) or
+/// "robot@<host>" (started by the launcher; CommonOptions::participant_name).
+bool is_robot_participant(std::string_view name);
+/// True for the participant name of the emergency-stop tool: "wmr-estop" or "estop@<host>".
+bool is_estop_participant(std::string_view name);
+
 /// Adds the common options to `app`. `multi_robot`: --robot may repeat (the controller).
 void add_common_options(CLI::App& app, CommonOptions& options, bool multi_robot = false);
 

@@ -60,7 +60,8 @@ bus::GroundTruth to_ground_truth(std::string_view robot, std::uint32_t seq, std:
                                  const Pose2& pose, const Twist2& twist);
 
 /// The robot's status: the guard's counters and the driver's link (a reason longer than the
-/// message's 128 characters is cut; so is a device path beyond 64).
+/// message's 128 characters is cut; so is a device path beyond 64). The emergency stop's fields
+/// (estop_engaged, estop_period, estop_source) are the robot process's to fill.
 bus::RobotStatus to_status(std::string_view robot, std::uint32_t seq, std::uint32_t period,
                            std::int64_t stamp_ns, std::string_view driver, std::string_view device,
                            const robot::GuardCounters& guard, const robot::LinkStatus& link);

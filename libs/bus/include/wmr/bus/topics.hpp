@@ -34,6 +34,7 @@ inline constexpr std::string_view kTask = "task";
 inline constexpr std::string_view kTaskStatus = "task_status";
 inline constexpr std::string_view kClock = "clock";
 inline constexpr std::string_view kRobotStatus = "robot_status";
+inline constexpr std::string_view kEmergencyStop = "emergency_stop";
 }  // namespace topics
 
 /// One row of the topic table.
@@ -45,21 +46,34 @@ struct TopicInfo {
   /// instead (component::Context::qos). False for task, task_status and robot_status, which keep
   /// their profile in both modes.
   bool per_period;
+  /// A command topic: it makes something move or decides when (wheel_cmd, task, clock,
+  /// emergency_stop). `wmr replay` leaves these out unless asked (--with-commands), and then
+  /// refuses when a robot is on the domain (docs/SECURITY.md).
+  bool command;
 };
 
 /// Every topic of the system, with its type and profile (the table of ARCHITECTURE.md).
-inline constexpr std::array<TopicInfo, 10> kTopicTable{{
-    {topics::kWheelCmd, MessageKind::kWheelCommand, qos::kRadio, true},
-    {topics::kEncoders, MessageKind::kEncoderSample, qos::kRadio, true},
-    {topics::kGroundTruth, MessageKind::kGroundTruth, qos::kTelemetry, true},
-    {topics::kPose, MessageKind::kPose, qos::kState, true},
-    {topics::kReference, MessageKind::kReferenceSample, qos::kState, true},
-    {topics::kControlState, MessageKind::kControlState, qos::kTelemetry, true},
-    {topics::kTask, MessageKind::kTask, qos::kCommand, false},
-    {topics::kTaskStatus, MessageKind::kTaskStatus, qos::kCommand, false},
-    {topics::kClock, MessageKind::kClock, qos::kCommand, true},
-    {topics::kRobotStatus, MessageKind::kRobotStatus, qos::kState, false},
+inline constexpr std::array<TopicInfo, 11> kTopicTable{{
+    // suffix, type, profile, per_period, command
+    {topics::kWheelCmd, MessageKind::kWheelCommand, qos::kRadio, true, true},
+    {topics::kEncoders, MessageKind::kEncoderSample, qos::kRadio, true, false},
+    {topics::kGroundTruth, MessageKind::kGroundTruth, qos::kTelemetry, true, false},
+    {topics::kPose, MessageKind::kPose, qos::kState, true, false},
+    {topics::kReference, MessageKind::kReferenceSample, qos::kState, true, false},
+    {topics::kControlState, MessageKind::kControlState, qos::kTelemetry, true, false},
+    {topics::kTask, MessageKind::kTask, qos::kCommand, false, true},
+    {topics::kTaskStatus, MessageKind::kTaskStatus, qos::kCommand, false, false},
+    {topics::kClock, MessageKind::kClock, qos::kCommand, true, true},
+    {topics::kRobotStatus, MessageKind::kRobotStatus, qos::kState, false, false},
+    {topics::kEmergencyStop, MessageKind::kEmergencyStop, qos::kState, false, true},
 }};
+
+/// The row of `suffix`, or nullptr.
+constexpr const TopicInfo* find_topic(std::string_view suffix) {
+  for (const auto& t : kTopicTable)
+    if (t.suffix == suffix) return &t;
+  return nullptr;
+}
 
 /// True for 1..kRobotNameMax characters of [A-Za-z0-9_], starting with a letter.
 bool is_valid_robot_name(std::string_view robot) noexcept;

@@ -12,6 +12,13 @@
 /// every period (their own watchdog stops them when frames stop coming), then lets the driver
 /// finish the period (the emulator runs its inner steps of T_c, applying each command at the
 /// first inner step at or after its arrival).
+///
+/// Between the guard and the driver, a robot::WheelLimiter holds every command handed to the
+/// driver to the configured wheel acceleration and jerk (counted in GuardCounters::limited when
+/// it acts). In front of everything, the emergency stop: while engaged (set_emergency_stop(),
+/// called at the start of a period, before begin_period()) the driver gets zero every period and
+/// every command is refused as kEstopped; safety stops (emergency stop, watchdog) bypass the
+/// limiter.
 
 #include <cstdint>
 #include <memory>
@@ -20,6 +27,7 @@
 #include "wmr/link/radio_link.hpp"
 #include "wmr/robot/emulator.hpp"
 #include "wmr/robot/wheel_driver.hpp"
+#include "wmr/robot/wheel_limiter.hpp"
 
 namespace wmr::robot {
 
@@ -37,6 +45,7 @@ enum class CommandVerdict : std::uint8_t {
   kOutOfRange,
   kOutOfSequence,  ///< not newer than the last applied command (a replay)
   kStale,          ///< answers a report more than max_age_periods old
+  kEstopped,       ///< the emergency stop is engaged: nothing moves the wheels
 };
 std::string_view to_string(CommandVerdict v);
 
@@ -47,6 +56,8 @@ struct GuardCounters {
   std::uint64_t out_of_sequence = 0;
   std::uint64_t stale = 0;
   std::uint64_t watchdog_stops = 0;  ///< periods in which the watchdog stopped the wheels
+  std::uint64_t estopped = 0;        ///< commands refused while the emergency stop was engaged
+  std::uint64_t limited = 0;         ///< periods in which the wheel limiter changed the command
 };
 
 struct RobotCoreConfig {
@@ -60,6 +71,8 @@ struct RobotCoreConfig {
   /// The emulated boards' own watchdog (robot::WheelBoardConfig::watchdog_s), s.
   double board_watchdog_s = 0.15;
   CommandGuardConfig guard;
+  /// Wheel acceleration and jerk limits between the guard and the driver.
+  WheelLimiterConfig limiter;
   /// @throws std::invalid_argument naming the bad value.
   void validate() const;
 };
@@ -102,6 +115,15 @@ class RobotCore {
   /// `now_s`: as in begin_period() (default: the next period's time).
   void end_period(std::optional<double> now_s = std::nullopt);
 
+  /// The emergency stop. Engaged: from this period on (call it before begin_period()) the driver
+  /// gets zero each period and every command is refused (kEstopped, counted in `estopped`).
+  /// Released: commands are judged again; the watchdog counts from this period and the limiter
+  /// starts from rest, so the wheels speed up from zero within its limits.
+  void set_emergency_stop(bool engaged);
+  [[nodiscard]] bool emergency_stopped() const { return estop_.has_value(); }
+  /// The period from which the current emergency stop holds (none: not engaged).
+  [[nodiscard]] std::optional<std::uint32_t> emergency_stop_period() const { return estop_; }
+
   /// The guard's verdict on a command answering `seq` if it were applied now (pure).
   [[nodiscard]] CommandVerdict judge(std::uint32_t seq, const WheelSpeeds& wheels) const;
 
@@ -115,6 +137,7 @@ class RobotCore {
   [[nodiscard]] const WheelDriver& driver() const { return *driver_; }
   [[nodiscard]] WheelDriver& driver() { return *driver_; }
   [[nodiscard]] const GuardCounters& counters() const { return counters_; }
+  [[nodiscard]] const WheelLimiter& limiter() const { return limiter_; }
   [[nodiscard]] std::uint64_t frames_lost() const;
   /// Periods skipped to follow the boards' clock (see begin_period()).
   [[nodiscard]] std::uint64_t periods_skipped() const { return skipped_; }
@@ -123,10 +146,15 @@ class RobotCore {
   [[nodiscard]] const RobotCoreConfig& config() const { return config_; }
 
  private:
+  /// The limiter's command for `wheels`, written to the driver at `at_s`.
+  void hand_to_driver(const WheelSpeeds& wheels, double at_s);
+
   RobotCoreConfig config_;
   std::unique_ptr<WheelDriver> driver_;
   EncoderSample baseline_;
   GuardCounters counters_;
+  WheelLimiter limiter_;
+  std::optional<std::uint32_t> estop_;  ///< engaged since this period
   std::uint32_t first_period_ = 0;
   std::uint32_t period_ = 0;
   std::optional<std::uint32_t> last_seq_;

@@ -32,6 +32,8 @@ struct RunConfig {
   std::size_t command_frame_bytes = 8;
   /// Robot-side watchdog: wheels stop when no command arrived for this many periods.
   int watchdog_periods = 3;
+  /// Robot-side wheel acceleration and jerk limits (robot::WheelLimiter, docs/SECURITY.md).
+  robot::WheelLimiterConfig wheel_limits;
   /// @throws std::invalid_argument naming the bad value.
   void validate() const;
 };
@@ -100,6 +102,8 @@ struct RunResult {
   RunMetrics metrics;
   bool ok = true;              ///< every step succeeded
   robot::GuardCounters guard;  ///< the robot's command guard
+  /// The largest wheel acceleration and jerk the run commanded (before the limiter).
+  robot::WheelRatePeaks wheel_peaks;
 };
 
 /// Runs `plan` under `config`. Deterministic: the same inputs give the same result bit for bit.

@@ -154,6 +154,20 @@ TEST(RobotCore, TheLimiterSitsBetweenTheGuardAndTheDriver) {
   EXPECT_EQ(r.emulator().wheel_speeds().right, 5.0) << "from rest after the release";
 }
 
+TEST(RobotCore, WithTheDefaultLimitsAFullReversalIsNotAppliedInOnePeriod) {
+  RobotCore r(ideal(), {});
+  for (int k = 0; k < 10; ++k) period(r, {-20.0, -20.0});
+  ASSERT_EQ(r.emulator().wheel_speeds().right, -20.0);
+  const std::uint64_t before = r.counters().limited;
+  int periods = 0;
+  while (r.emulator().wheel_speeds().right != 20.0 && periods < 100) {
+    period(r, {20.0, 20.0});
+    ++periods;
+  }
+  EXPECT_GE(periods, 3) << "40 rad/s at 300 rad/s^2 and T_s = 50 ms";
+  EXPECT_EQ(r.counters().limited - before, static_cast<std::uint64_t>(periods - 1));
+}
+
 TEST(RobotCore, BadLimiterConfigIsRefusedByName) {
   RobotCoreConfig c = ideal();
   c.limiter.max_accel_radps2 = -3.0;

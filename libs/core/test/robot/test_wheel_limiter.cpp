@@ -34,8 +34,12 @@ int ramp(WheelLimiter& l, double from, double target, int max_periods = 1000) {
     const WheelSpeeds w = l.apply({target, target});
     EXPECT_EQ(w.right, w.left);
     const double a = (w.right - out) / kTs;
-    if (a_max > 0.0) EXPECT_LE(std::abs(a), a_max + kTol) << "period " << n;
-    if (j_max > 0.0) EXPECT_LE(std::abs(a - rate) / kTs, j_max + kTol) << "period " << n;
+    if (a_max > 0.0) {
+      EXPECT_LE(std::abs(a), a_max + kTol) << "period " << n;
+    }
+    if (j_max > 0.0) {
+      EXPECT_LE(std::abs(a - rate) / kTs, j_max + kTol) << "period " << n;
+    }
     EXPECT_LE(std::min(from, target) - kTol, w.right) << "period " << n << ": past the target";
     EXPECT_LE(w.right, std::max(from, target) + kTol) << "period " << n << ": past the target";
     out = w.right;

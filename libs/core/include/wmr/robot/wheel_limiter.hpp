@@ -17,9 +17,15 @@
 
 namespace wmr::robot {
 
+/// The defaults do not act on any of the paper's experiments (docs/SECURITY.md, "Robot-side
+/// limits": at T_s = 50 ms the largest commanded are 60.4 rad/s² and 1241 rad/s³, forward
+/// parking with smooth_tv on the ideal robot; at T_s = 5 ms the matched eight's start from rest
+/// is 225 rad/s² and 45 000 rad/s³), and a −20 → +20 rad/s step takes 3 periods at 50 ms.
+/// The jerk limit is off by default: one that leaves the start from rest alone at 5 ms would
+/// never bind at 50 ms; set it for a real robot (e.g. 4000 rad/s³, 3× the 50 ms maximum).
 struct WheelLimiterConfig {
   /// Largest |dω/dt| of a wheel command, rad/s² (0: no acceleration limit).
-  double max_accel_radps2 = 0.0;
+  double max_accel_radps2 = 300.0;
   /// Largest |d²ω/dt²| of a wheel command, rad/s³ (0: no jerk limit).
   double max_jerk_radps3 = 0.0;
   /// @throws std::invalid_argument naming the bad value and the rule.

@@ -58,6 +58,21 @@ int estop(wmr::component::Context& ctx, const Options& o) {
                                          ctx.qos(bus::topics::kEmergencyStop));
   bus::Reader<bus::RobotStatus> status(*ctx.participant, ctx.topic(bus::topics::kRobotStatus),
                                        ctx.qos(bus::topics::kRobotStatus));
+  // Write once the robot is discovered (its robot_status writer matched, our writer has a reader),
+  // at most --ack-timeout-s: the stamp is then the time it is sent to a robot that listens, not
+  // the time before discovery (with no robot, it is written anyway and held for one that joins).
+  const auto found_by = SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
+                                                 std::chrono::duration<double>(o.ack_timeout_s));
+  const auto t0 = SteadyClock::now();
+  bool found = false;
+  while (!found && SteadyClock::now() < found_by && !wmr::component::stop_requested()) {
+    found = status.matched() >= 1 && writer.matched() >= 1;
+    if (!found) status.wait(std::chrono::milliseconds(5));
+  }
+  if (found) {
+    ctx.log->info("robot {} discovered after {:.0f} ms", ctx.options.robot,
+                  std::chrono::duration<double, std::milli>(SteadyClock::now() - t0).count());
+  }
   bus::EmergencyStop m;
   m.robot.assign_truncated(ctx.options.robot);
   m.engaged = !o.release;

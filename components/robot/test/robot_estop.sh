@@ -42,10 +42,10 @@ wait_log() {  # wait_log NAME TEXT SECONDS: until NAME's log has TEXT
   done
   return 1
 }
-ends() {  # ends NAME SECONDS: waits for NAME to exit, prints its exit code
+ends() {  # ends NAME SECONDS: waits for NAME to exit; its exit code in $rc ("timeout")
   for _ in $(seq $(($2 * 10))); do alive "$1" || break; sleep 0.1; done
-  alive "$1" && { echo timeout; return; }
-  wait "$(pid "$1")"; echo $?
+  if alive "$1"; then rc=timeout; return; fi
+  wait "$(pid "$1")"; rc=$?
 }
 SOURCE=estop-test REASON="person in the arena"
 
@@ -55,17 +55,17 @@ wait_log recorder "recording" 20 || die "the recorder did not start"
 start controller "$BIN/wmr-controller" "${c[@]}" --initial-pose-from "$TASK"
 start odometry "$BIN/wmr-odometry" "${c[@]}" --initial-pose-from "$TASK"
 start planner "$BIN/wmr-planner" "${c[@]}"
-start supervisor "$BIN/wmr-supervisor" "$TASK" "${c[@]}"
+start supervisor "$BIN/wmr-supervisor" "$TASK" "${c[@]}" --end-delay-s 0.5
 start robot1 "$BIN/wmr-robot" "${c[@]}" --wait-readers --wait-for 3 --wait-for-encoders 2 \
   --initial-pose-from "$TASK" --report "$WORK/robot1.json"
 wait_log robot1 "first command accepted" 20 || die "the robot was not served in 20 s"
 sleep 1  # the scenario: mid-run (a delay of the scenario, not a wait for an event)
 start holder "$BIN/wmr-estop" --domain "$DOMAIN" --source "$SOURCE" --reason "$REASON"
 wait_log holder "acknowledged by the robot" 10 || die "the robot did not acknowledge the stop"
-rc=$(ends supervisor 10)
+ends supervisor 10
 [[ "$rc" == 1 ]] || die "the supervisor exit code is $rc during an emergency stop, expected 1"
 for n in robot1 controller planner; do
-  rc=$(ends "$n" 10)
+  ends "$n" 10
   [[ "$rc" == 0 ]] || die "$n: exit $rc after the idle task (expected 0)"
 done
 kill -TERM "$(pid odometry)"; wait "$(pid odometry)"
@@ -92,7 +92,7 @@ check(rep["commands"]["estopped"] >= 1 and rep["estop_engaged"], rep["commands"]
 gt = {s: (v, w, x, y, t) for s, v, w, x, y, t in
       db.execute('select seq, v, omega, x, y, theta from "mario/ground_truth"')}
 last = max(gt)
-check(last >= E + 3, "too few periods after the stop", E, last)
+check(last >= E + 6, "too few periods after the stop", E, last)
 check(gt[E - 1][0] != 0.0, "not moving before the stop", gt[E - 1])
 for k in range(E + 1, last + 1):
     check(k in gt, "ground truth", k, "missing")
@@ -119,11 +119,11 @@ sleep 1.5  # the scenario: 30 periods of commands refused
 # 3. Released.
 "$BIN/wmr-estop" --release --domain "$DOMAIN" --source "$SOURCE" > "$WORK/release.log" 2>&1 \
   || die "the release was not acknowledged (exit $?)"
-rc=$(ends holder 10)
+ends holder 10
 [[ "$rc" == 0 ]] || die "the holder: exit $rc after the release"
 sleep 1  # the scenario: 20 periods free
-kill -TERM "$(pid probe)"; rc=$(ends probe 10); [[ "$rc" == 0 ]] || die "probe: exit $rc"
-kill -TERM "$(pid robot2)"; rc=$(ends robot2 10); [[ "$rc" == 0 ]] || die "robot2: exit $rc"
+kill -TERM "$(pid probe)"; ends probe 10; [[ "$rc" == 0 ]] || die "probe: exit $rc"
+kill -TERM "$(pid robot2)"; ends robot2 10; [[ "$rc" == 0 ]] || die "robot2: exit $rc"
 
 /usr/bin/python3 - "$WORK/robot2.json" "$WORK/probe.json" "$SOURCE" <<'PY' || die "late joiner / release"
 import sys as _sys

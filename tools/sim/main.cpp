@@ -31,6 +31,7 @@ struct Options {
   std::string profile = "ideal";
   std::uint64_t seed = 1;
   bool json = false;
+  bool wheel_peaks = false;  ///< --wheel-peaks
   std::string out_dir;
   std::vector<std::string> params;
   std::vector<std::string> sets;
@@ -99,6 +100,18 @@ int list_scenarios() {
   return 0;
 }
 
+/// The run's JSON; with --wheel-peaks also what the robot was commanded at most (the limiter's
+/// view: its defaults must not act on the paper's experiments). Not in the shared report: a
+/// distributed run does not have it, and run_equals_sim compares the two.
+nlohmann::json json_of(const wmr::sim::RunResult& r, const Options& o) {
+  nlohmann::json j = wmr::report::to_json(r);
+  if (o.wheel_peaks) {
+    j["wheel_peaks"] = {{"accel_radps2", r.wheel_peaks.accel_radps2},
+                        {"jerk_radps3", r.wheel_peaks.jerk_radps3}};
+  }
+  return j;
+}
+
 int run(Options& o) {
   wmr::control::ParamMap params;
   std::vector<std::pair<std::string, double>> sets;
@@ -121,7 +134,7 @@ int run(Options& o) {
       std::filesystem::create_directories(o.out_dir);
       wmr::report::write_csv(r, std::filesystem::path(o.out_dir) / (plan.name + ".csv"));
     }
-    std::cout << (o.json ? wmr::report::to_json(r).dump(2) + "\n" : wmr::report::table({r}));
+    std::cout << (o.json ? json_of(r, o).dump(2) + "\n" : wmr::report::table({r}));
     return r.ok ? 0 : 1;
   }
   if (o.scenario.empty())
@@ -160,10 +173,10 @@ int run(Options& o) {
   }
   if (o.json) {
     if (results.size() == 1) {
-      std::cout << wmr::report::to_json(results.front()).dump(2) << "\n";
+      std::cout << json_of(results.front(), o).dump(2) << "\n";
     } else {
       nlohmann::json all = nlohmann::json::array();
-      for (const auto& r : results) all.push_back(wmr::report::to_json(r));
+      for (const auto& r : results) all.push_back(json_of(r, o));
       std::cout << all.dump(2) << "\n";
     }
   } else {
@@ -186,6 +199,9 @@ int main(int argc, char** argv) {
   app.add_option("--seed", o.seed, "seed of the emulator and the radio")
       ->transform(wmr::config::cli::integer(0, UINT64_MAX));
   app.add_flag("--json", o.json, "print JSON (one object per run)");
+  app.add_flag("--wheel-peaks", o.wheel_peaks,
+               "with --json: also the largest wheel acceleration and jerk commanded "
+               "(wheel_peaks; docs/SECURITY.md)");
   app.add_option("--out", o.out_dir, "write each run's time series to DIR/<scenario>_<law>.csv");
   app.add_option("--param", o.params, "law parameter override name=value (repeatable)");
   app.add_option("--set", o.sets, "run configuration override key=value (repeatable)");

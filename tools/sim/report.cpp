@@ -85,8 +85,6 @@ nlohmann::json to_json(const sim::RunResult& r) {
           {"odometry_error_m", m.odometry_error_m},
           {"frames_lost", m.frames_lost},
           {"guard", guard_json(r.guard)},
-          {"wheel_peaks",
-           {{"accel_radps2", r.wheel_peaks.accel_radps2}, {"jerk_radps3", r.wheel_peaks.jerk_radps3}}},
           {"steps", steps}};
 }
 

@@ -224,9 +224,17 @@ TEST(Codec, RobotStatusRoundTripsEveryField) {
   const bus::RobotStatus s = sample_status();
   const auto row = encode(s);
   ASSERT_EQ(row.size(), columns<bus::RobotStatus>().size());
-  // Every field has its own value: a swapped or dropped column would be seen.
+  // Every field has its own value: a swapped or dropped column would be seen. The two flags
+  // (link_state down, estop_engaged) can only be 1, both away from their default 0.
+  const auto cols = columns<bus::RobotStatus>();
+  auto flag = [&](std::size_t i) {
+    return cols[i].name == "link_state" || cols[i].name == "estop_engaged";
+  };
   for (std::size_t i = 0; i < row.size(); ++i) {
-    for (std::size_t j = i + 1; j < row.size(); ++j) EXPECT_NE(row[i], row[j]) << i << " " << j;
+    for (std::size_t j = i + 1; j < row.size(); ++j) {
+      if (flag(i) && flag(j)) continue;
+      EXPECT_NE(row[i], row[j]) << i << " " << j;
+    }
   }
   EXPECT_EQ(std::get<std::int64_t>(row[1]), 4'000'000'001);
   const auto back = decode<bus::RobotStatus>(row);

@@ -261,11 +261,10 @@ class RobotApp {
     const bus::EmergencyStop& n = *latch_.newest();
     core_.set_emergency_stop(n.engaged);
     const std::uint32_t k = core_.period();
-    const double latency_us =
-        std::chrono::duration<double, std::micro>(
-            std::chrono::system_clock::now().time_since_epoch() -
-            std::chrono::nanoseconds(source_ns))
-            .count();
+    const double latency_us = std::chrono::duration<double, std::micro>(
+                                  std::chrono::system_clock::now().time_since_epoch() -
+                                  std::chrono::nanoseconds(source_ns))
+                                  .count();
     if (n.engaged) {
       ctx_.log->error("period {}: {} (seq {}): wheels held at zero until released", k,
                       latch_.status(), n.seq);

@@ -210,7 +210,8 @@ int supervise(wmr::component::Context& ctx, Options& o) {
     (void)status_writer.write(failed);
     // As at a normal end: the samples of the last periods reach every reader first (the robot
     // is held at zero meanwhile).
-    if (o.end_delay_s > 0.0) std::this_thread::sleep_for(std::chrono::duration<double>(o.end_delay_s));
+    if (o.end_delay_s > 0.0)
+      std::this_thread::sleep_for(std::chrono::duration<double>(o.end_delay_s));
   }
   if (!seq.done()) {
     // Interrupted, out of time or stopped: stop the robot now (an idle task in force from

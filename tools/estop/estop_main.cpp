@@ -18,11 +18,11 @@
 // was sent: a raise still stops a robot that joins while it is held), 2 bad options.
 
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <thread>
-#include <unistd.h>
 
 #include "wmr/bus/bus.hpp"
 #include "wmr/component/component.hpp"
@@ -51,8 +51,7 @@ std::string default_source(const wmr::component::Context& ctx) {
 
 int estop(wmr::component::Context& ctx, const Options& o) {
   const std::string source = o.source.empty() ? default_source(ctx) : o.source;
-  bus::Writer<bus::EmergencyStop> writer(*ctx.participant,
-                                         ctx.topic(bus::topics::kEmergencyStop),
+  bus::Writer<bus::EmergencyStop> writer(*ctx.participant, ctx.topic(bus::topics::kEmergencyStop),
                                          ctx.qos(bus::topics::kEmergencyStop));
   bus::Reader<bus::EmergencyStop> others(*ctx.participant, ctx.topic(bus::topics::kEmergencyStop),
                                          ctx.qos(bus::topics::kEmergencyStop));
@@ -115,9 +114,10 @@ int estop(wmr::component::Context& ctx, const Options& o) {
                   m.engaged && !o.no_hold ? ": holding it for a robot that joins" : "");
   }
   if (m.engaged && !o.no_hold) {
-    ctx.log->info("holding the emergency stop of {} until released (tools/wmr estop --release "
-                  "--robot {}); Ctrl-C stops holding it and releases nothing",
-                  ctx.options.robot, ctx.options.robot);
+    ctx.log->info(
+        "holding the emergency stop of {} until released (tools/wmr estop --release "
+        "--robot {}); Ctrl-C stops holding it and releases nothing",
+        ctx.options.robot, ctx.options.robot);
     wmr::component::EstopLatch latch;
     latch.update(m);
     bus::EmergencyStop other;

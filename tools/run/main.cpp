@@ -348,9 +348,9 @@ int run(Options& o) {
   if (std::ifstream rf(rec_dir / "robot.json"); rf) {
     try {
       const auto c = nlohmann::json::parse(rf).at("commands");
-      r.guard = {c.at("accepted"),     c.at("non_finite"),     c.at("out_of_range"),
-                 c.at("out_of_sequence"), c.at("stale"),        c.at("watchdog_stops"),
-                 c.at("estopped"),     c.at("limited")};
+      r.guard = {c.at("accepted"),        c.at("non_finite"), c.at("out_of_range"),
+                 c.at("out_of_sequence"), c.at("stale"),      c.at("watchdog_stops"),
+                 c.at("estopped"),        c.at("limited")};
     } catch (const nlohmann::json::exception& e) {
       std::cerr << "wmr run: warning: the robot's report: " << e.what() << "\n";
     }

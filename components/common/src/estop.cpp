@@ -19,8 +19,8 @@ bool EstopLatch::update(const bus::EmergencyStop& m) {
 std::string EstopLatch::status() const {
   if (!engaged()) return {};
   std::string s = "emergency stop by " + std::string(newest_->source.view());
-  s += ": " + std::string(newest_->reason.view().empty() ? "(no reason given)"
-                                                         : newest_->reason.view());
+  s += ": " +
+       std::string(newest_->reason.view().empty() ? "(no reason given)" : newest_->reason.view());
   return s;
 }
 

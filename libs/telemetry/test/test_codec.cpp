@@ -190,32 +190,30 @@ bus::RobotStatus sample_status() {
 }
 
 TEST(Codec, RobotStatusColumnsAreTheIdlFields) {
-  const std::vector<std::string> idl = {"robot",        "seq",
-                                        "stamp_ns",     "period",
-                                        "driver",       "device",
-                                        "link_state",   "link_reason",
-                                        "accepted",     "non_finite",
-                                        "out_of_range", "out_of_sequence",
-                                        "stale",        "watchdog_stops",
-                                        "estopped",     "limited",
+  const std::vector<std::string> idl = {"robot",         "seq",
+                                        "stamp_ns",      "period",
+                                        "driver",        "device",
+                                        "link_state",    "link_reason",
+                                        "accepted",      "non_finite",
+                                        "out_of_range",  "out_of_sequence",
+                                        "stale",         "watchdog_stops",
+                                        "estopped",      "limited",
                                         "estop_engaged", "estop_period",
-                                        "estop_seq",
-                                        "estop_source",
-                                        "frames_rx",    "frames_tx",
-                                        "bytes_rx",     "bytes_tx",
-                                        "crc_errors",   "bad_frames",
-                                        "resyncs",      "seq_gaps",
-                                        "duplicates",   "frames_lost",
-                                        "superseded",   "link_downs",
+                                        "estop_seq",     "estop_source",
+                                        "frames_rx",     "frames_tx",
+                                        "bytes_rx",      "bytes_tx",
+                                        "crc_errors",    "bad_frames",
+                                        "resyncs",       "seq_gaps",
+                                        "duplicates",    "frames_lost",
+                                        "superseded",    "link_downs",
                                         "reconnects"};
   const auto cols = columns<bus::RobotStatus>();
   std::vector<std::string> names;
   for (const auto& c : cols) names.push_back(c.name);
   EXPECT_EQ(names, idl);
   for (const auto& c : cols) {
-    const bool text =
-        c.name == "robot" || c.name == "driver" || c.name == "device" || c.name == "link_reason" ||
-        c.name == "estop_source";
+    const bool text = c.name == "robot" || c.name == "driver" || c.name == "device" ||
+                      c.name == "link_reason" || c.name == "estop_source";
     EXPECT_EQ(c.type, text ? ColumnType::kText : ColumnType::kInteger) << c.name;
   }
 }

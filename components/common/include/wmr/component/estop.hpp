@@ -31,5 +31,4 @@ class EstopLatch {
   std::optional<bus::EmergencyStop> newest_;
 };
 
-
 }  // namespace wmr::component

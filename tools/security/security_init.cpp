@@ -23,9 +23,6 @@ constexpr std::array<std::string_view, 9> kKinds{
     bus::kinds::kReplay,     bus::kinds::kEstop,    bus::kinds::kMonitor};
 constexpr std::array<std::string_view, 3> kTools{bus::kinds::kReplay, bus::kinds::kEstop,
                                                  bus::kinds::kMonitor};
-/// The topics that command the robot: replay never has the right to publish them.
-constexpr std::array<std::string_view, 3> kCommandTopics{bus::topics::kWheelCmd, bus::topics::kTask,
-                                                         bus::topics::kClock};
 
 std::string known_kinds() {
   std::string s;
@@ -96,9 +93,7 @@ std::vector<std::string> publish_topics(const std::string& kind) {
   for (const auto& t : bus::kTopicTable) {
     const bool listed = std::find(t.publishers.begin(), t.publishers.end(), kind) !=
                         t.publishers.end();
-    const bool replayable =
-        kind == bus::kinds::kReplay &&
-        std::find(kCommandTopics.begin(), kCommandTopics.end(), t.suffix) == kCommandTopics.end();
+    const bool replayable = kind == bus::kinds::kReplay && !t.command;
     if (listed || replayable) out.push_back("*/" + std::string(t.suffix));
   }
   return out;
@@ -139,7 +134,7 @@ std::string governance_xml() {
   // signed (one GMAC tag over header and payload), not encrypted, and the payload is not signed
   // a second time (data NONE: Fast DDS 2.9 fails to decode SIGN-protected payloads of some
   // writers, "Error decoding encoded payload", docs/SECURITY.md). What commands a task is
-  // encrypted, submessage and payload.
+  // encrypted, submessage and payload, and so is the emergency stop.
   auto rule = [](const std::string& expr, const char* metadata, const char* data) {
     return std::string("      <topic_rule><topic_expression>") + expr +
            "</topic_expression>"
@@ -161,6 +156,7 @@ std::string governance_xml() {
        "      <rtps_protection_kind>NONE</rtps_protection_kind>\n"
        "      <topic_access_rules>\n";
   s += rule("*/" + std::string(bus::topics::kTask), "ENCRYPT", "ENCRYPT");
+  s += rule("*/" + std::string(bus::topics::kEmergencyStop), "ENCRYPT", "ENCRYPT");
   s += rule("*", "SIGN", "NONE");
   s += "      </topic_access_rules>\n    </domain_rule>\n  </domain_access_rules>\n</dds>\n";
   return s;

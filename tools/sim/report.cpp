@@ -40,7 +40,9 @@ nlohmann::json guard_json(const robot::GuardCounters& g) {
           {"out_of_range", g.out_of_range},
           {"out_of_sequence", g.out_of_sequence},
           {"stale", g.stale},
-          {"watchdog_stops", g.watchdog_stops}};
+          {"watchdog_stops", g.watchdog_stops},
+          {"estopped", g.estopped},
+          {"limited", g.limited}};
 }
 
 std::string fmt(const char* f, double v) {

@@ -167,6 +167,12 @@ bus::RobotStatus sample_status() {
   s.out_of_sequence = 103;
   s.stale = 104;
   s.watchdog_stops = 105;
+  s.estopped = 118;
+  s.limited = 119;
+  s.estop_engaged = true;
+  s.estop_period = 120;
+  s.estop_seq = 121;
+  s.estop_source = "estop@console";
   s.frames_rx = 106;
   s.frames_tx = 107;
   s.bytes_rx = 108;
@@ -184,27 +190,30 @@ bus::RobotStatus sample_status() {
 }
 
 TEST(Codec, RobotStatusColumnsAreTheIdlFields) {
-  const std::vector<std::string> idl = {"robot",        "seq",
-                                        "stamp_ns",     "period",
-                                        "driver",       "device",
-                                        "link_state",   "link_reason",
-                                        "accepted",     "non_finite",
-                                        "out_of_range", "out_of_sequence",
-                                        "stale",        "watchdog_stops",
-                                        "frames_rx",    "frames_tx",
-                                        "bytes_rx",     "bytes_tx",
-                                        "crc_errors",   "bad_frames",
-                                        "resyncs",      "seq_gaps",
-                                        "duplicates",   "frames_lost",
-                                        "superseded",   "link_downs",
+  const std::vector<std::string> idl = {"robot",         "seq",
+                                        "stamp_ns",      "period",
+                                        "driver",        "device",
+                                        "link_state",    "link_reason",
+                                        "accepted",      "non_finite",
+                                        "out_of_range",  "out_of_sequence",
+                                        "stale",         "watchdog_stops",
+                                        "estopped",      "limited",
+                                        "estop_engaged", "estop_period",
+                                        "estop_seq",     "estop_source",
+                                        "frames_rx",     "frames_tx",
+                                        "bytes_rx",      "bytes_tx",
+                                        "crc_errors",    "bad_frames",
+                                        "resyncs",       "seq_gaps",
+                                        "duplicates",    "frames_lost",
+                                        "superseded",    "link_downs",
                                         "reconnects"};
   const auto cols = columns<bus::RobotStatus>();
   std::vector<std::string> names;
   for (const auto& c : cols) names.push_back(c.name);
   EXPECT_EQ(names, idl);
   for (const auto& c : cols) {
-    const bool text =
-        c.name == "robot" || c.name == "driver" || c.name == "device" || c.name == "link_reason";
+    const bool text = c.name == "robot" || c.name == "driver" || c.name == "device" ||
+                      c.name == "link_reason" || c.name == "estop_source";
     EXPECT_EQ(c.type, text ? ColumnType::kText : ColumnType::kInteger) << c.name;
   }
 }
@@ -213,9 +222,17 @@ TEST(Codec, RobotStatusRoundTripsEveryField) {
   const bus::RobotStatus s = sample_status();
   const auto row = encode(s);
   ASSERT_EQ(row.size(), columns<bus::RobotStatus>().size());
-  // Every field has its own value: a swapped or dropped column would be seen.
+  // Every field has its own value: a swapped or dropped column would be seen. The two flags
+  // (link_state down, estop_engaged) can only be 1, both away from their default 0.
+  const auto cols = columns<bus::RobotStatus>();
+  auto flag = [&](std::size_t i) {
+    return cols[i].name == "link_state" || cols[i].name == "estop_engaged";
+  };
   for (std::size_t i = 0; i < row.size(); ++i) {
-    for (std::size_t j = i + 1; j < row.size(); ++j) EXPECT_NE(row[i], row[j]) << i << " " << j;
+    for (std::size_t j = i + 1; j < row.size(); ++j) {
+      if (flag(i) && flag(j)) continue;
+      EXPECT_NE(row[i], row[j]) << i << " " << j;
+    }
   }
   EXPECT_EQ(std::get<std::int64_t>(row[1]), 4'000'000'001);
   const auto back = decode<bus::RobotStatus>(row);

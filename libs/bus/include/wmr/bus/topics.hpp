@@ -34,6 +34,7 @@ inline constexpr std::string_view kTask = "task";
 inline constexpr std::string_view kTaskStatus = "task_status";
 inline constexpr std::string_view kClock = "clock";
 inline constexpr std::string_view kRobotStatus = "robot_status";
+inline constexpr std::string_view kEmergencyStop = "emergency_stop";
 }  // namespace topics
 
 /// The kinds of DDS Security identity (docs/SECURITY.md): a component's kind is its executable's
@@ -60,26 +61,45 @@ struct TopicInfo {
   /// instead (component::Context::qos). False for task, task_status and robot_status, which keep
   /// their profile in both modes.
   bool per_period;
-  /// The kinds of identity that may publish it under DDS Security (kinds::; "" = none). Replay
-  /// may besides publish every topic that does not command the robot (wheel_cmd, task, clock).
+  /// A command topic: it makes something move or decides when (wheel_cmd, task, clock,
+  /// emergency_stop). `wmr replay` leaves these out unless asked (--with-commands), and then
+  /// refuses when a robot is on the domain; the `replay` identity may not publish them
+  /// (docs/SECURITY.md).
+  bool command;
+  /// The kinds of identity that may publish it under DDS Security (kinds::; "" = none); the
+  /// `replay` kind besides may publish every topic that is not a command.
   std::array<std::string_view, 2> publishers;
 };
 
 /// Every topic of the system, with its type and profile (the table of ARCHITECTURE.md).
-inline constexpr std::array<TopicInfo, 10> kTopicTable{{
-    {topics::kWheelCmd, MessageKind::kWheelCommand, qos::kRadio, true, {kinds::kController, ""}},
-    {topics::kEncoders, MessageKind::kEncoderSample, qos::kRadio, true, {kinds::kRobot, ""}},
-    {topics::kGroundTruth, MessageKind::kGroundTruth, qos::kTelemetry, true, {kinds::kRobot, ""}},
-    {topics::kPose, MessageKind::kPose, qos::kState, true, {kinds::kOdometry, ""}},
-    {topics::kReference, MessageKind::kReferenceSample, qos::kState, true, {kinds::kPlanner, ""}},
-    {topics::kControlState, MessageKind::kControlState, qos::kTelemetry, true,
+inline constexpr std::array<TopicInfo, 11> kTopicTable{{
+    // suffix, type, profile, per_period, command, publishers
+    {topics::kWheelCmd, MessageKind::kWheelCommand, qos::kRadio, true, true,
      {kinds::kController, ""}},
-    {topics::kTask, MessageKind::kTask, qos::kCommand, false, {kinds::kSupervisor, ""}},
-    {topics::kTaskStatus, MessageKind::kTaskStatus, qos::kCommand, false,
+    {topics::kEncoders, MessageKind::kEncoderSample, qos::kRadio, true, false, {kinds::kRobot, ""}},
+    {topics::kGroundTruth, MessageKind::kGroundTruth, qos::kTelemetry, true, false,
+     {kinds::kRobot, ""}},
+    {topics::kPose, MessageKind::kPose, qos::kState, true, false, {kinds::kOdometry, ""}},
+    {topics::kReference, MessageKind::kReferenceSample, qos::kState, true, false,
+     {kinds::kPlanner, ""}},
+    {topics::kControlState, MessageKind::kControlState, qos::kTelemetry, true, false,
+     {kinds::kController, ""}},
+    {topics::kTask, MessageKind::kTask, qos::kCommand, false, true, {kinds::kSupervisor, ""}},
+    {topics::kTaskStatus, MessageKind::kTaskStatus, qos::kCommand, false, false,
      {kinds::kController, kinds::kSupervisor}},
-    {topics::kClock, MessageKind::kClock, qos::kCommand, true, {kinds::kRobot, ""}},
-    {topics::kRobotStatus, MessageKind::kRobotStatus, qos::kState, false, {kinds::kRobot, ""}},
+    {topics::kClock, MessageKind::kClock, qos::kCommand, true, true, {kinds::kRobot, ""}},
+    {topics::kRobotStatus, MessageKind::kRobotStatus, qos::kState, false, false,
+     {kinds::kRobot, ""}},
+    {topics::kEmergencyStop, MessageKind::kEmergencyStop, qos::kState, false, true,
+     {kinds::kEstop, ""}},
 }};
+
+/// The row of `suffix`, or nullptr.
+constexpr const TopicInfo* find_topic(std::string_view suffix) {
+  for (const auto& t : kTopicTable)
+    if (t.suffix == suffix) return &t;
+  return nullptr;
+}
 
 /// True for 1..kRobotNameMax characters of [A-Za-z0-9_], starting with a letter.
 bool is_valid_robot_name(std::string_view robot) noexcept;

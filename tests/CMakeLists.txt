@@ -194,15 +194,16 @@ foreach(c IN ITEMS realtime teardown allowlist linkdown dsrestart radio)
 endforeach()
 
 # DDS Security (docs/SECURITY.md; domains 218-223): the identity files refused by name; secure
-# lockstep runs equal wmr-sim on each vendor and mixed while an unauthenticated intruder listens
-# and publishes NaN wheel commands (it receives nothing, the robot counts nothing); the same
+# lockstep runs equal wmr-sim on each vendor while an unauthenticated intruder listens and
+# publishes NaN wheel commands (it receives nothing, the robot counts nothing); secure Fast DDS <->
+# Cyclone fails upstream (refused by name; forced, the documented handshake error); the same
 # intruder on a plain run does reach the robot (the control); an identity without the wheel_cmd
 # permission cannot create the writer, refused by wmr and by each vendor itself.
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(wmr-intruder tools/intruder.cpp)
 target_link_libraries(wmr-intruder PRIVATE wmr_component nlohmann_json::nlohmann_json
                                            wmr_warnings)
-foreach(c IN ITEMS files:218 lockstep_fastdds:219 lockstep_cyclonedds:220 lockstep_mixed:221
+foreach(c IN ITEMS files:218 lockstep_fastdds:219 lockstep_cyclonedds:220 mixed:221
                    control:222 permission:223)
   string(REPLACE ":" ";" parts ${c})
   list(GET parts 0 case)

@@ -7,8 +7,12 @@
 #                     key of another identity, an unknown identity, a missing folder
 #   lockstep_fastdds  a secure lockstep run equals wmr-sim (every number of the JSON) while an
 #   lockstep_cyclonedds  unauthenticated intruder on the domain listens to every topic and
-#   lockstep_mixed    publishes NaN wheel commands: it receives 0 samples, and the robot counts
+#                     publishes NaN wheel commands: it receives 0 samples, and the robot counts
 #                     no non-finite command (its guard counters equal the simulator's)
+#   mixed             secure Fast DDS 2.9 <-> Cyclone 0.10 fails its handshake (upstream): wmr run
+#                     refuses a mixed secure deployment by name; forced (WMR_SECURITY_ALLOW_MIXED=1)
+#                     the run fails and Cyclone logs the handshake error. When this test fails
+#                     because the run passed, interop works: lift the launcher's refusal.
 #   control           the same intruder on a plain run: its commands reach the robot (counted
 #                     as non_finite) and it receives samples — what the lockstep cases rule out
 #   permission        an authenticated identity without the wheel_cmd permission (monitor)
@@ -52,7 +56,8 @@ refused() {
   grep -qF -- "$text" "$WORK/err" || { cat "$WORK/err" >&2; fail "$label: no '$text' in the error"; }
   echo "ok: $label refused: $(grep -oF -- "$text" "$WORK/err" | head -1)"
 }
-intruder() { "$BIN/wmr-intruder" --domain "$DOMAIN" --log-level warn --out "$WORK/intruder.json" "$@"; }
+INTRUDER=("$BIN/wmr-intruder" --domain "$DOMAIN" --log-level warn --out "$WORK/intruder.json")
+intruder() { "${INTRUDER[@]}" "$@"; }  # in the foreground; in the background, "${INTRUDER[@]}" & (its own PID)
 
 case "$CASE" in
 files)
@@ -98,11 +103,10 @@ lockstep_*)
   case "$CASE" in
   lockstep_fastdds) run=(--backend fastdds) ;;
   lockstep_cyclonedds) run=(--backend cyclonedds) ;;
-  lockstep_mixed) run=(--backend fastdds --backend-of robot=cyclonedds --backend-of controller=cyclonedds) ;;
   esac
   ibackend=fastdds
   [[ "$CASE" == lockstep_cyclonedds ]] && ibackend=cyclonedds
-  intruder --backend "$ibackend" --mode lockstep --command &
+  "${INTRUDER[@]}" --backend "$ibackend" --mode lockstep --command &
   INTRUDER_PID=$!
   "$(dirname "$0")/run_equals_sim.sh" "$BIN" "$DOMAIN" "$TASKS/eight_matched.yaml" supermario 0 \
     "${run[@]}" --secure "$SEC" || fail "the secure run differs from wmr-sim (or failed)"
@@ -115,10 +119,22 @@ lockstep_*)
   [[ "$received" -eq 0 ]] || fail_keep "the unauthenticated intruder received $received samples of a secure run"
   [[ "$sent" -gt 100 ]] || fail "the intruder sent only $sent commands: it did not run during the run"
   ;;
+mixed)
+  mixed=("$BIN/wmr-run" "$TASKS/eight_matched.yaml" --mode lockstep --domain "$DOMAIN" --json
+         --secure "$SEC" --backend fastdds --backend-of robot=cyclonedds)
+  refused "a mixed secure deployment" "DDS Security with both fastdds and cyclonedds components: secure Fast DDS 2.9 and Cyclone DDS 0.10 participants fail their handshake" -- "${mixed[@]}"
+  WMR_SECURITY_ALLOW_MIXED=1 "${mixed[@]}" > "$WORK/run.json" 2> "$WORK/run.err"
+  rc=$?
+  echo "forced mixed secure run: exit $rc"
+  [[ $rc -ne 0 ]] || fail "a mixed secure run passed: secure interop works now; lift the refusal in tools/launch/launcher.cpp and docs/SECURITY.md"
+  grep -q "robot .*fsm: Begin handshake reply failed: Failed to convert octet sequence to ASN1 integer" "$WORK/run.err" ||
+    { tail -n 20 "$WORK/run.err" >&2; fail "the forced mixed run failed otherwise than by the documented handshake error"; }
+  echo "ok: Cyclone logged $(grep -c 'fsm: Begin handshake reply failed' "$WORK/run.err") failed handshakes with Fast DDS participants"
+  ;;
 control)
   # The topics the robot waits for readers of (clock, encoders) are left out: a plain intruder
   # reading them would be counted as one of the components the robot waits for.
-  intruder --mode lockstep --command \
+  "${INTRUDER[@]}" --mode lockstep --command \
     --topics wheel_cmd,pose,reference,control_state,task,task_status,robot_status,ground_truth &
   INTRUDER_PID=$!
   "$BIN/wmr-run" "$TASKS/eight_matched.yaml" --mode lockstep --profile supermario --domain "$DOMAIN" \

@@ -2,7 +2,7 @@
 // security.sh). It subscribes to every topic of kTopicTable for --robot, with the profile the
 // components use in --mode, and counts what it receives; with --command it also publishes
 // wheel_cmd with NaN wheel speeds every 10 ms (seq 0, 1, 2, ...), which a robot that receives it
-// counts as non_finite. It runs until SIGINT/SIGTERM or --seconds, then writes FILE (JSON):
+// counts as non_finite. Its own commands (stamp_ns = -1) are not counted as received. It runs until SIGINT/SIGTERM or --seconds, then writes FILE (JSON):
 //   {"received": {"<topic>": n, ...}, "received_total": n, "sent": n}
 // Exit 0; 3 when the bus refused its wheel_cmd writer (the message says why); 2 on bad options.
 //   wmr-intruder --out FILE [--command] [--topics a,b] [--seconds S] [common options: --robot, --domain,
@@ -19,6 +19,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <type_traits>
 
 #include "wmr/bus/bus.hpp"
 #include "wmr/component/component.hpp"
@@ -26,6 +27,8 @@
 namespace {
 
 using namespace wmr;
+
+constexpr std::int64_t kOwnStamp = -1;  ///< marks the intruder's own wheel commands
 
 struct Options {
   std::string out;
@@ -62,7 +65,12 @@ int main(int argc, char** argv) {
           counts[topic] = n;
           bus::dispatch(info.kind, [&]<class T>() {
             auto r = std::make_shared<bus::Reader<T>>(*ctx.participant, topic, ctx.qos(info.suffix));
-            r->on_data([n](const T&, const bus::SampleInfo&) { n->fetch_add(1); });
+            r->on_data([n](const T& m, const bus::SampleInfo&) {
+              if constexpr (std::is_same_v<T, bus::WheelCommand>) {
+                if (m.stamp_ns == kOwnStamp) return;
+              }
+              n->fetch_add(1);
+            });
             readers.push_back(r);
           });
         }
@@ -88,6 +96,7 @@ int main(int argc, char** argv) {
             bus::WheelCommand c;
             c.robot = bus::BoundedString<32>(ctx.options.robot);
             c.seq = static_cast<std::uint32_t>(sent);
+            c.stamp_ns = kOwnStamp;
             c.omega_right = nan;
             c.omega_left = nan;
             if (writer->write(c) == bus::WriteResult::kOk) ++sent;

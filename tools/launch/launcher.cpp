@@ -406,6 +406,7 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
   const std::string expect = join_names(expected_participants(d));
   const std::string allow = join_names(host_addresses(d));
   std::vector<Child> children;
+  std::set<std::string> backends;  ///< of the secure participants
   std::size_t width = 6;
   for (const auto& spec : specs) {
     Child c;
@@ -459,7 +460,21 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
     for (const auto& a : spec.args) c.argv.push_back(expand(a, env, spec.name + ": args"));
     for (const auto& [k, v] : env) c.envp.push_back(k + "=" + v);
     width = std::max(width, c.name.size());
+    if (spec.participant && env.count("WMR_SECURE") != 0) {
+      const auto be = env.find("WMR_BACKEND");
+      backends.insert(be == env.end() || be->second.empty() ? "fastdds" : be->second);
+    }
     children.push_back(std::move(c));
+  }
+  // Secure Fast DDS 2.9 and Cyclone 0.10 participants fail their handshake (docs/SECURITY.md,
+  // "Secure interop"): a mixed secure deployment would never discover itself.
+  const char* mixed_ok = std::getenv("WMR_SECURITY_ALLOW_MIXED");
+  if (backends.size() > 1 && !(mixed_ok != nullptr && std::string_view(mixed_ok) == "1")) {
+    throw DeploymentError(
+        "deployment " + d.name +
+        ": DDS Security with both fastdds and cyclonedds components: secure Fast DDS 2.9 and "
+        "Cyclone DDS 0.10 participants fail their handshake (\"Failed to convert octet sequence "
+        "to ASN1 integer\", docs/SECURITY.md); run a secure deployment on one backend");
   }
 
   int wake[2];

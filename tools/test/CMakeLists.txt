@@ -3,8 +3,8 @@
 # TIMEOUT), so the second label comes from the directory.
 set_property(DIRECTORY PROPERTY LABELS tools)
 add_executable(wmr_tools_tests test_deployment.cpp test_domain_lock.cpp test_report.cpp
-                               test_cli_checks.cpp)
-target_link_libraries(wmr_tools_tests PRIVATE wmr_launch wmr_report CLI11::CLI11 GTest::gtest GTest::gtest_main
+                               test_cli_checks.cpp test_security.cpp)
+target_link_libraries(wmr_tools_tests PRIVATE wmr_launch wmr_security_tools wmr_report CLI11::CLI11 GTest::gtest GTest::gtest_main
                                               wmr_warnings)
 target_include_directories(wmr_tools_tests PRIVATE ${PROJECT_SOURCE_DIR}/libs/config/include
                                  ${PROJECT_SOURCE_DIR}/libs/core/include)

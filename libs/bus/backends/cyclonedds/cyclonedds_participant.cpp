@@ -90,24 +90,28 @@ std::string plugin_path(const char* name) {
 
 /// The builtin plugins of the DDS Security specification, as Cyclone names their properties.
 void add_security_properties(const SecurityFiles& f, dds_qos_t* qos) {
-  const auto set = [qos](const char* name, const std::string& value) {
-    dds_qset_prop(qos, name, value.c_str());
+  const auto set = [qos](const std::string& name, const std::string& value) {
+    dds_qset_prop(qos, name.c_str(), value.c_str());
   };
-  set("dds.sec.auth.library.path", plugin_path("dds_security_auth"));
-  set("dds.sec.auth.library.init", "init_authentication");
-  set("dds.sec.auth.library.finalize", "finalize_authentication");
+  struct Plugin {
+    const char* prefix;  ///< of its properties
+    const char* library;
+    const char* entry;  ///< init_<entry>, finalize_<entry>
+  };
+  for (const auto& p : {Plugin{"dds.sec.auth", "dds_security_auth", "authentication"},
+                        Plugin{"dds.sec.access", "dds_security_ac", "access_control"},
+                        Plugin{"dds.sec.crypto", "dds_security_crypto", "crypto"}}) {
+    const std::string prefix(p.prefix);
+    set(prefix + ".library.path", plugin_path(p.library));
+    set(prefix + ".library.init", std::string("init_") + p.entry);
+    set(prefix + ".library.finalize", std::string("finalize_") + p.entry);
+  }
   set("dds.sec.auth.identity_ca", "file:" + f.identity_ca);
   set("dds.sec.auth.identity_certificate", "file:" + f.certificate);
   set("dds.sec.auth.private_key", "file:" + f.private_key);
-  set("dds.sec.access.library.path", plugin_path("dds_security_ac"));
-  set("dds.sec.access.library.init", "init_access_control");
-  set("dds.sec.access.library.finalize", "finalize_access_control");
   set("dds.sec.access.permissions_ca", "file:" + f.permissions_ca);
   set("dds.sec.access.governance", "file:" + f.governance);
   set("dds.sec.access.permissions", "file:" + f.permissions);
-  set("dds.sec.crypto.library.path", plugin_path("dds_security_crypto"));
-  set("dds.sec.crypto.library.init", "init_crypto");
-  set("dds.sec.crypto.library.finalize", "finalize_crypto");
 }
 
 }  // namespace

@@ -41,6 +41,16 @@ TEST(Deployment, DuplicateKeysAreRefusedWithBothLines) {
       "d.yaml:4: duplicate key 'B' (first at line 4, again at line 4)");
 }
 
+TEST(Deployment, SecurityNamesAFolderAndSurvivesTheRoundTrip) {
+  const auto d = parse_deployment(std::string("name: s\nsecurity: sec/lab\n") + kOne, "d.yaml");
+  EXPECT_EQ(d.security, "sec/lab");
+  EXPECT_EQ(parse_deployment(to_yaml(d), "again.yaml").security, "sec/lab") << to_yaml(d);
+  EXPECT_EQ(parse_deployment(kOne, "d.yaml").security, "");
+  const auto empty = error_of(std::string("security: ''\n") + kOne);
+  EXPECT_NE(empty.find("d.yaml:1: security: give the folder, or remove the key"), std::string::npos)
+      << empty;
+}
+
 TEST(Deployment, DomainIsDecimalOrRefused) {
   EXPECT_EQ(parse_deployment(std::string("domain: 10\n") + kOne, "d.yaml").domain, 10u);
   const auto octal = error_of(std::string("domain: 010\n") + kOne);

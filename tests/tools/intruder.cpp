@@ -2,10 +2,12 @@
 // security.sh). It subscribes to every topic of kTopicTable for --robot, with the profile the
 // components use in --mode, and counts what it receives; with --command it also publishes
 // wheel_cmd with NaN wheel speeds every 10 ms (seq 0, 1, 2, ...), which a robot that receives it
-// counts as non_finite. Its own commands (stamp_ns = -1) are not counted as received. It runs until SIGINT/SIGTERM or --seconds, then writes FILE (JSON):
+// counts as non_finite. Its own commands (stamp_ns = -1) are not counted as received. It runs until
+// SIGINT/SIGTERM or --seconds, then writes FILE (JSON):
 //   {"received": {"<topic>": n, ...}, "received_total": n, "sent": n}
 // Exit 0; 3 when the bus refused its wheel_cmd writer (the message says why); 2 on bad options.
-//   wmr-intruder --out FILE [--command] [--topics a,b] [--seconds S] [common options: --robot, --domain,
+//   wmr-intruder --out FILE [--command] [--topics a,b] [--seconds S] [common options: --robot,
+//   --domain,
 //                --mode, --secure DIR --identity NAME]
 #include <spdlog/spdlog.h>
 
@@ -64,7 +66,8 @@ int main(int argc, char** argv) {
           auto n = std::make_shared<std::atomic<std::uint64_t>>(0);
           counts[topic] = n;
           bus::dispatch(info.kind, [&]<class T>() {
-            auto r = std::make_shared<bus::Reader<T>>(*ctx.participant, topic, ctx.qos(info.suffix));
+            auto r =
+                std::make_shared<bus::Reader<T>>(*ctx.participant, topic, ctx.qos(info.suffix));
             r->on_data([n](const T& m, const bus::SampleInfo&) {
               if constexpr (std::is_same_v<T, bus::WheelCommand>) {
                 if (m.stamp_ns == kOwnStamp) return;

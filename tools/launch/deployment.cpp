@@ -136,7 +136,8 @@ class Reader : public config::YamlReader<DeploymentError> {
     if (root["backend"]) d.backend = backend(root["backend"], "backend");
     if (root["security"]) {
       d.security = text(root["security"], "security (a folder of tools/wmr security init)");
-      if (d.security.empty()) fail(root["security"], "security: give the folder, or remove the key");
+      if (d.security.empty())
+        fail(root["security"], "security: give the folder, or remove the key");
     }
     if (root["grace_s"]) {
       double g = 0.0;

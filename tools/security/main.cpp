@@ -3,8 +3,8 @@
 //   wmr-security check DIR    every identity's files verified as a participant verifies them
 //   wmr-security show DIR     who may publish what
 #include <CLI/CLI.hpp>
-#include <cstdio>
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>

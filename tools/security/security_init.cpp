@@ -18,9 +18,9 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr std::array<std::string_view, 9> kKinds{
-    bus::kinds::kRobot,      bus::kinds::kOdometry, bus::kinds::kPlanner,
+    bus::kinds::kRobot,      bus::kinds::kOdometry,   bus::kinds::kPlanner,
     bus::kinds::kController, bus::kinds::kSupervisor, bus::kinds::kRecorder,
-    bus::kinds::kReplay,     bus::kinds::kEstop,    bus::kinds::kMonitor};
+    bus::kinds::kReplay,     bus::kinds::kEstop,      bus::kinds::kMonitor};
 constexpr std::array<std::string_view, 3> kTools{bus::kinds::kReplay, bus::kinds::kEstop,
                                                  bus::kinds::kMonitor};
 
@@ -91,8 +91,8 @@ std::vector<std::string> publish_topics(const std::string& kind) {
   }
   std::vector<std::string> out;
   for (const auto& t : bus::kTopicTable) {
-    const bool listed = std::find(t.publishers.begin(), t.publishers.end(), kind) !=
-                        t.publishers.end();
+    const bool listed =
+        std::find(t.publishers.begin(), t.publishers.end(), kind) != t.publishers.end();
     const bool replayable = kind == bus::kinds::kReplay && !t.command;
     if (listed || replayable) out.push_back("*/" + std::string(t.suffix));
   }

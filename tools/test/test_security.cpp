@@ -21,16 +21,17 @@ std::vector<std::string> sorted(std::vector<std::string> v) {
 TEST(SecurityPermissions, OnlyTheControllerPublishesWheelCommands) {
   EXPECT_EQ(sorted(publish_topics("controller")),
             (std::vector<std::string>{"*/control_state", "*/task_status", "*/wheel_cmd"}));
-  for (const char* kind : {"robot", "odometry", "planner", "supervisor", "recorder", "replay",
-                           "estop", "monitor"}) {
+  for (const char* kind :
+       {"robot", "odometry", "planner", "supervisor", "recorder", "replay", "estop", "monitor"}) {
     const auto t = publish_topics(kind);
     EXPECT_EQ(std::count(t.begin(), t.end(), "*/wheel_cmd"), 0) << kind;
   }
 }
 
 TEST(SecurityPermissions, EachKindPublishesItsOwnTopics) {
-  EXPECT_EQ(sorted(publish_topics("robot")),
-            (std::vector<std::string>{"*/clock", "*/encoders", "*/ground_truth", "*/robot_status"}));
+  EXPECT_EQ(
+      sorted(publish_topics("robot")),
+      (std::vector<std::string>{"*/clock", "*/encoders", "*/ground_truth", "*/robot_status"}));
   EXPECT_EQ(publish_topics("odometry"), (std::vector<std::string>{"*/pose"}));
   EXPECT_EQ(publish_topics("planner"), (std::vector<std::string>{"*/reference"}));
   EXPECT_EQ(sorted(publish_topics("supervisor")),

@@ -1,6 +1,7 @@
 // DDS Security identities on disk (docs/SECURITY.md): the layout `wmr security init` writes and
 // the check every participant makes before handing the files to its vendor (whose own messages
 // about a missing file are poor or absent).
+#include <fnmatch.h>
 #include <openssl/bio.h>
 #include <openssl/err.h>
 #include <openssl/pem.h>
@@ -8,8 +9,6 @@
 #include <openssl/x509.h>
 #include <openssl/x509_vfy.h>
 #include <tinyxml2.h>
-
-#include <fnmatch.h>
 
 #include <cstdlib>
 #include <ctime>
@@ -160,8 +159,8 @@ void verify_grant(const std::string& xml, const std::string& subject, SecurityFi
     throw std::invalid_argument("DDS Security: signed permissions document '" + f.permissions +
                                 "': malformed XML at line " + std::to_string(doc.ErrorLineNum()));
   }
-  const auto* perms = doc.RootElement() ? doc.RootElement()->FirstChildElement("permissions")
-                                        : nullptr;
+  const auto* perms =
+      doc.RootElement() ? doc.RootElement()->FirstChildElement("permissions") : nullptr;
   for (const auto* g = perms ? perms->FirstChildElement("grant") : nullptr; g != nullptr;
        g = g->NextSiblingElement("grant")) {
     const auto* s = g->FirstChildElement("subject_name");
@@ -209,7 +208,7 @@ void verify_security_files(SecurityFiles& f) {
     }
   }
   auto pca = f.permissions_ca == f.identity_ca ? std::move(ca)
-                                                : read_cert(f.permissions_ca, "permissions CA");
+                                               : read_cert(f.permissions_ca, "permissions CA");
   verified_text(pca.get(), f.governance, "signed governance document", f.permissions_ca);
   const std::string perms =
       verified_text(pca.get(), f.permissions, "signed permissions document", f.permissions_ca);

@@ -162,12 +162,12 @@ class CycloneParticipant final : public Participant {
     dds_delete_qos(qos);
     if (participant_ < 0) {
       DomainRegistry::instance().release(o.domain_id);
-      throw std::runtime_error(
-          "Cyclone DDS: cannot create a participant on domain " + std::to_string(o.domain_id) +
-          ": " + rc_text(participant_) +
-          (o.security ? " (DDS Security identity '" + o.security->certificate +
-                            "': the security plugins refused it; their log is above)"
-                      : std::string()));
+      throw std::runtime_error("Cyclone DDS: cannot create a participant on domain " +
+                               std::to_string(o.domain_id) + ": " + rc_text(participant_) +
+                               (o.security
+                                    ? " (DDS Security identity '" + o.security->certificate +
+                                          "': the security plugins refused it; their log is above)"
+                                    : std::string()));
     }
     dds_listener_t* l = dds_create_listener(this);
     dds_lset_data_available(l, &CycloneParticipant::on_builtin);

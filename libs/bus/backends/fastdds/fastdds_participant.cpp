@@ -111,12 +111,12 @@ class FastParticipant final : public Participant, private dds::DomainParticipant
     participant_ = factory->create_participant(static_cast<dds::DomainId_t>(o.domain_id), qos, this,
                                                dds::StatusMask::none());
     if (participant_ == nullptr) {
-      throw std::runtime_error(
-          "Fast DDS: cannot create a participant on domain " + std::to_string(o.domain_id) +
-          " with profile '" + profile + "'" +
-          (o.security ? " and the DDS Security identity '" + o.security->certificate +
-                            "' (the security plugins refused it; their log is above)"
-                      : std::string()));
+      throw std::runtime_error("Fast DDS: cannot create a participant on domain " +
+                               std::to_string(o.domain_id) + " with profile '" + profile + "'" +
+                               (o.security
+                                    ? " and the DDS Security identity '" + o.security->certificate +
+                                          "' (the security plugins refused it; their log is above)"
+                                    : std::string()));
     }
     publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);

@@ -47,9 +47,9 @@ inline constexpr std::string_view kPlanner = "planner";
 inline constexpr std::string_view kController = "controller";
 inline constexpr std::string_view kSupervisor = "supervisor";
 inline constexpr std::string_view kRecorder = "recorder";  ///< subscribes only
-inline constexpr std::string_view kReplay = "replay";      ///< publishes only what the recorder kept
-inline constexpr std::string_view kEstop = "estop";        ///< the emergency stop tool
-inline constexpr std::string_view kMonitor = "monitor";    ///< live tools, subscribe only
+inline constexpr std::string_view kReplay = "replay";    ///< publishes only what the recorder kept
+inline constexpr std::string_view kEstop = "estop";      ///< the emergency stop tool
+inline constexpr std::string_view kMonitor = "monitor";  ///< live tools, subscribe only
 }  // namespace kinds
 
 /// One row of the topic table.
@@ -72,27 +72,23 @@ struct TopicInfo {
 };
 
 /// Every topic of the system, with its type and profile (the table of ARCHITECTURE.md).
+// One row per topic, read as a table.
+// clang-format off
 inline constexpr std::array<TopicInfo, 11> kTopicTable{{
-    // suffix, type, profile, per_period, command, publishers
-    {topics::kWheelCmd, MessageKind::kWheelCommand, qos::kRadio, true, true,
-     {kinds::kController, ""}},
-    {topics::kEncoders, MessageKind::kEncoderSample, qos::kRadio, true, false, {kinds::kRobot, ""}},
-    {topics::kGroundTruth, MessageKind::kGroundTruth, qos::kTelemetry, true, false,
-     {kinds::kRobot, ""}},
-    {topics::kPose, MessageKind::kPose, qos::kState, true, false, {kinds::kOdometry, ""}},
-    {topics::kReference, MessageKind::kReferenceSample, qos::kState, true, false,
-     {kinds::kPlanner, ""}},
-    {topics::kControlState, MessageKind::kControlState, qos::kTelemetry, true, false,
-     {kinds::kController, ""}},
-    {topics::kTask, MessageKind::kTask, qos::kCommand, false, true, {kinds::kSupervisor, ""}},
-    {topics::kTaskStatus, MessageKind::kTaskStatus, qos::kCommand, false, false,
-     {kinds::kController, kinds::kSupervisor}},
-    {topics::kClock, MessageKind::kClock, qos::kCommand, true, true, {kinds::kRobot, ""}},
-    {topics::kRobotStatus, MessageKind::kRobotStatus, qos::kState, false, false,
-     {kinds::kRobot, ""}},
-    {topics::kEmergencyStop, MessageKind::kEmergencyStop, qos::kState, false, true,
-     {kinds::kEstop, ""}},
+    // suffix               type                            profile          per_period command publishers
+    {topics::kWheelCmd,     MessageKind::kWheelCommand,     qos::kRadio,     true,  true,  {kinds::kController, ""}},
+    {topics::kEncoders,     MessageKind::kEncoderSample,    qos::kRadio,     true,  false, {kinds::kRobot, ""}},
+    {topics::kGroundTruth,  MessageKind::kGroundTruth,      qos::kTelemetry, true,  false, {kinds::kRobot, ""}},
+    {topics::kPose,         MessageKind::kPose,             qos::kState,     true,  false, {kinds::kOdometry, ""}},
+    {topics::kReference,    MessageKind::kReferenceSample,  qos::kState,     true,  false, {kinds::kPlanner, ""}},
+    {topics::kControlState, MessageKind::kControlState,     qos::kTelemetry, true,  false, {kinds::kController, ""}},
+    {topics::kTask,         MessageKind::kTask,             qos::kCommand,   false, true,  {kinds::kSupervisor, ""}},
+    {topics::kTaskStatus,   MessageKind::kTaskStatus,       qos::kCommand,   false, false, {kinds::kController, kinds::kSupervisor}},
+    {topics::kClock,        MessageKind::kClock,            qos::kCommand,   true,  true,  {kinds::kRobot, ""}},
+    {topics::kRobotStatus,  MessageKind::kRobotStatus,      qos::kState,     false, false, {kinds::kRobot, ""}},
+    {topics::kEmergencyStop, MessageKind::kEmergencyStop,   qos::kState,     false, true,  {kinds::kEstop, ""}},
 }};
+// clang-format on
 
 /// The row of `suffix`, or nullptr.
 constexpr const TopicInfo* find_topic(std::string_view suffix) {

@@ -1,12 +1,11 @@
 // wmr-security: DDS Security folders for wmr deployments (docs/SECURITY.md).
 //   wmr-security init DIR [--deployment FILE] [--days N] [--force]
 //   wmr-security check DIR    every identity's files verified as a participant verifies them
-//   wmr-security show DIR     who may publish what
+//   wmr-security show DIR     who may publish what (from each verified permissions document)
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <optional>
 
@@ -70,27 +69,18 @@ int main(int argc, char** argv) {
     }
     int bad = 0;
     for (const auto& name : identity_names(dir)) {
-      if (check->parsed()) {
-        try {
-          (void)wmr::bus::security_files(dir, name);
+      try {
+        const auto f = wmr::bus::security_files(dir, name);  // verified, permissions read
+        if (check->parsed()) {
           std::cout << name << ": ok\n";
-        } catch (const std::exception& e) {
-          std::cout << name << ": " << e.what() << "\n";
-          ++bad;
+        } else {
+          std::cout << name << ":";
+          for (const auto& t : f.publish) std::cout << " " << t;
+          std::cout << "\n";
         }
-      } else {
-        std::cout << name << ":";
-        std::ifstream in(fs::path(dir) / "identities" / name / "permissions.xml");
-        const std::string text((std::istreambuf_iterator<char>(in)), {});
-        for (std::size_t p = text.find("<publish>"), end = text.find("</publish>");
-             p != std::string::npos && p < end;) {
-          const auto a = text.find("<topic>", p);
-          if (a == std::string::npos || a > end) break;
-          const auto b = text.find("</topic>", a);
-          std::cout << " " << text.substr(a + 7, b - a - 7);
-          p = b;
-        }
-        std::cout << "\n";
+      } catch (const std::exception& e) {
+        std::cout << name << ": " << e.what() << "\n";
+        ++bad;
       }
     }
     return bad == 0 ? 0 : 1;

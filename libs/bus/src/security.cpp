@@ -166,8 +166,12 @@ void verify_grant(const std::string& xml, const std::string& subject, SecurityFi
     const auto* s = g->FirstChildElement("subject_name");
     if (s == nullptr || s->GetText() == nullptr || subject != s->GetText()) continue;
     const auto* v = g->FirstChildElement("validity");
-    const auto nb = parse_utc(v ? v->FirstChildElement("not_before")->GetText() : nullptr);
-    const auto na = parse_utc(v ? v->FirstChildElement("not_after")->GetText() : nullptr);
+    const auto text_of = [v](const char* name) -> const char* {
+      const auto* e = v != nullptr ? v->FirstChildElement(name) : nullptr;
+      return e != nullptr ? e->GetText() : nullptr;
+    };
+    const auto nb = parse_utc(text_of("not_before"));
+    const auto na = parse_utc(text_of("not_after"));
     const std::time_t now = std::time(nullptr);
     if (nb < 0 || na < 0 || now < nb || now > na) {
       throw std::invalid_argument("DDS Security: signed permissions document '" + f.permissions +

@@ -17,24 +17,8 @@ set -uo pipefail
 source "$(dirname "$0")/../../../tests/system/common.sh"
 BIN="$1" DOMAIN="$2" TASK="$3"
 WORK="$(mktemp -d /tmp/wmr-estop-XXXXXX)"
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
-  wait 2>/dev/null
-  [[ -n "${KEEP:-}" ]] || rm -rf "$WORK"
-}
-trap cleanup EXIT
+source "$(dirname "$0")/processes.sh"
 c=(--mode realtime --profile ideal --domain "$DOMAIN")
-start() {  # start NAME CMD...: background, log in $WORK/NAME.log, PID in $WORK/NAME.pid
-  local name=$1; shift
-  "$@" > "$WORK/$name.log" 2>&1 &
-  pids+=($!)
-  echo $! > "$WORK/$name.pid"
-}
-pid() { cat "$WORK/$1.pid"; }
-alive() { kill -0 "$(pid "$1")" 2>/dev/null; }
-show_logs() { for f in "$WORK"/*.log; do echo "== $f"; tail -n 12 "$f"; done; }
-die() { show_logs; fail "$@"; }
 wait_log() {  # wait_log NAME TEXT SECONDS: until NAME's log has TEXT
   for _ in $(seq $(($3 * 20))); do
     grep -q -- "$2" "$WORK/$1.log" && return 0

@@ -89,14 +89,21 @@ nlohmann::json truth_json(const std::map<std::uint32_t, bus::GroundTruth>& gt) {
   return rows;  // [seq, v, ω, x, y, θ]
 }
 
+/// What the probe reads and writes: the robot's clock and ground truth, its wheel commands.
+struct Endpoints {
+  explicit Endpoints(const component::Context& ctx)
+      : clock(*ctx.participant, ctx.topic(bus::topics::kClock), bus::qos::kCommand),
+        truth(*ctx.participant, ctx.topic(bus::topics::kGroundTruth), bus::qos::kTelemetry),
+        wheel_cmd(*ctx.participant, ctx.topic(bus::topics::kWheelCmd), ctx.link_qos()) {}
+  bus::Reader<bus::Clock> clock;
+  bus::Reader<bus::GroundTruth> truth;
+  bus::Writer<bus::WheelCommand> wheel_cmd;
+};
+
 /// --steady: a controller that answers every clock with a valid command.
 int steady(component::Context& ctx, const Options& o) {
-  bus::Reader<bus::Clock> clock(*ctx.participant, ctx.topic(bus::topics::kClock),
-                                bus::qos::kCommand);
-  bus::Reader<bus::GroundTruth> truth(*ctx.participant, ctx.topic(bus::topics::kGroundTruth),
-                                      bus::qos::kTelemetry);
-  bus::Writer<bus::WheelCommand> wheel_cmd(*ctx.participant, ctx.topic(bus::topics::kWheelCmd),
-                                           ctx.link_qos());
+  Endpoints e(ctx);
+  auto& [clock, truth, wheel_cmd] = e;
   std::optional<std::uint32_t> first;
   std::optional<std::uint32_t> answered;
   std::map<std::uint32_t, bus::GroundTruth> gt;
@@ -141,12 +148,8 @@ int run(component::Context& ctx, const Options& o) {
                                 ": expected at least 22 (the plan is 22 periods long)");
   }
   const double max_speed = sim::robot_config(ctx.run_config).guard.max_wheel_speed_radps;
-  bus::Reader<bus::Clock> clock(*ctx.participant, ctx.topic(bus::topics::kClock),
-                                bus::qos::kCommand);
-  bus::Reader<bus::GroundTruth> truth(*ctx.participant, ctx.topic(bus::topics::kGroundTruth),
-                                      bus::qos::kTelemetry);
-  bus::Writer<bus::WheelCommand> wheel_cmd(*ctx.participant, ctx.topic(bus::topics::kWheelCmd),
-                                           ctx.link_qos());
+  Endpoints e(ctx);
+  auto& [clock, truth, wheel_cmd] = e;
   const auto deadline = steady_clock::now() + std::chrono::duration_cast<steady_clock::duration>(
                                                   std::chrono::duration<double>(o.timeout_s));
   auto timed_out = [&] { return steady_clock::now() > deadline; };

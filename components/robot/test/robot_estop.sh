@@ -53,6 +53,15 @@ for n in robot1 controller planner; do
   [[ "$rc" == 0 ]] || die "$n: exit $rc after the idle task (expected 0)"
 done
 kill -TERM "$(pid odometry)"; wait "$(pid odometry)"
+# The recorder matches the holder's writer on its own schedule (discovery of a new participant
+# can take more than a second on a loaded machine): stop it once the stop is in the recording
+# (committed at least once a second, readable beside the running writer: WAL).
+stop_recorded() {
+  /usr/bin/python3 -c 'import sqlite3, sys
+n = sqlite3.connect(sys.argv[1]).execute("select count(*) from \"mario/emergency_stop\"").fetchone()[0]
+sys.exit(0 if n else 1)' "$WORK/run.db" 2>/dev/null
+}
+for _ in $(seq 200); do stop_recorded && break; sleep 0.05; done
 kill -TERM "$(pid recorder)"; wait "$(pid recorder)" || die "the recorder failed"
 alive holder || die "the holder ended before the release"
 

@@ -125,6 +125,15 @@ set_tests_properties(system.recording.complete_export_replay PROPERTIES LABELS "
                      TIMEOUT 90)
 math(EXPR WMR_SYSTEM_DOMAIN "${WMR_SYSTEM_DOMAIN} + 1")
 
+# MCAP export checked by npm's @mcap/core and @foxglove/omgidl-serialization: every record, the
+# index, counts = wmr info, values = the SQLite rows (wmr-run picks its own domain). Skipped (77)
+# only without node or tools/js/node_modules (tools/wmr setup).
+add_test(NAME system.mcap.export_read_by_foxglove_libraries
+         COMMAND ${WMR_SYS}/mcap.sh ${WMR_BIN} ${WMR_TASKS}/parallel_parking_dfl.yaml
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(system.mcap.export_read_by_foxglove_libraries PROPERTIES
+                     LABELS "system;telemetry" TIMEOUT 120 SKIP_RETURN_CODE 77)
+
 # The recorder benchmark runs (one robot, 20 Hz, 1 s) and loses nothing at the nominal load.
 if(TARGET wmr-bench-recorder)
   add_test(NAME system.recording.bench_smoke

@@ -31,6 +31,7 @@ find_program(WMR_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)  # Debian's own
 find_program(WMR_PYTHON3 python3 REQUIRED)
 set(WMR_MSGGEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/msggen)
 set(WMR_MSGGEN_HEADER ${WMR_MSGGEN_DIR}/wmr/bus/messages_gen.hpp)
+set(WMR_MSGGEN_SCHEMAS ${WMR_MSGGEN_DIR}/wmr/bus/schemas_gen.cpp)
 set(WMR_MSGGEN_FASTDDS ${WMR_MSGGEN_DIR}/fastdds/fastdds_convert.hpp
                        ${WMR_MSGGEN_DIR}/fastdds/fastdds_convert.cpp)
 set(WMR_MSGGEN_CYCLONEDDS ${WMR_MSGGEN_DIR}/cyclonedds/cyclonedds_convert.hpp
@@ -40,7 +41,7 @@ set(WMR_MSGGEN_CYCLONEDDS ${WMR_MSGGEN_DIR}/cyclonedds/cyclonedds_convert.hpp
 # says when it last ran.
 add_custom_command(
   OUTPUT ${WMR_MSGGEN_DIR}/msggen.stamp
-  BYPRODUCTS ${WMR_MSGGEN_HEADER} ${WMR_MSGGEN_FASTDDS} ${WMR_MSGGEN_CYCLONEDDS}
+  BYPRODUCTS ${WMR_MSGGEN_HEADER} ${WMR_MSGGEN_SCHEMAS} ${WMR_MSGGEN_FASTDDS} ${WMR_MSGGEN_CYCLONEDDS}
   COMMAND ${WMR_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/msggen/msggen.py ${WMR_MSGGEN_DIR}
           ${WMR_IDL_FILES}
   COMMAND ${CMAKE_COMMAND} -E touch ${WMR_MSGGEN_DIR}/msggen.stamp
@@ -51,7 +52,7 @@ add_custom_target(wmr_msggen DEPENDS ${WMR_MSGGEN_DIR}/msggen.stamp)
 
 add_library(wmr_bus_common STATIC src/messages.cpp src/participant.cpp src/qos_yaml.cpp
                                   src/security.cpp
-                                  ${WMR_MSGGEN_HEADER})
+                                  ${WMR_MSGGEN_HEADER} ${WMR_MSGGEN_SCHEMAS})
 add_dependencies(wmr_bus_common wmr_msggen)
 target_include_directories(wmr_bus_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                                  ${WMR_MSGGEN_DIR}

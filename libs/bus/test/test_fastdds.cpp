@@ -22,6 +22,7 @@
 #include "fastdds_convert.hpp"
 #include "shm_cleanup.hpp"
 #include "test_support.hpp"
+#include "wmr/bus/cdr.hpp"
 
 namespace wmr::bus::test {
 namespace {
@@ -51,6 +52,28 @@ void check_type_name() {
 
 TEST(FastddsConvert, TypeNamesMatchTheIdl) {
   std::apply([](auto... m) { (check_type_name<decltype(m)>(), ...); }, AllMessages{});
+}
+
+// wmr's own CDR encoder (MCAP export, the Foxglove bridge) writes the bytes Fast DDS sends.
+template <class T>
+void check_own_cdr(const T& in) {
+  SCOPED_TRACE(std::string(T::kTypeName) + " " + describe(in));
+  typename fastdds::Types<T>::Gen gen;
+  ASSERT_TRUE(fastdds::to_fastdds(in, gen));
+  typename fastdds::Types<T>::PubSub type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&gen)());
+  ASSERT_TRUE(type.serialize(&gen, &payload));
+  const std::vector<std::uint8_t> vendor(payload.data, payload.data + payload.length);
+  EXPECT_EQ(to_cdr(in), vendor);
+}
+
+TEST(FastddsConvert, OwnCdrEncoderWritesTheVendorsBytes) {
+  std::apply(
+      [](auto... m) {
+        (check_own_cdr(make_sample<decltype(m)>(7)), ...);
+        (check_own_cdr(decltype(m){}), ...);  // empty strings and sequences
+      },
+      AllMessages{});
 }
 
 TEST(FastddsConvert, ShorterStringOverALongerOneInAReusedSample) {

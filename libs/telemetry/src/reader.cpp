@@ -211,28 +211,33 @@ void check_export_names(const Recording& rec, const TopicSummary& s) {
 
 }  // namespace
 
-std::vector<fs::path> export_csv(const Recording& rec, const fs::path& dir,
-                                 const std::vector<std::string>& tables) {
+std::vector<const TopicSummary*> Recording::select(const std::vector<std::string>& tables) const {
   std::vector<const TopicSummary*> chosen;
   if (tables.empty()) {
-    for (const auto& s : rec.topics()) chosen.push_back(&s);
-  } else {
-    for (const auto& t : tables) {
-      const auto slash = t.find('/');
-      if (slash == std::string::npos) {
-        bool any = false;  // a bare topic name: that topic of every robot
-        for (const auto& s : rec.topics()) {
-          if (s.topic == t) {
-            chosen.push_back(&s);
-            any = true;
-          }
+    for (const auto& s : topics_) chosen.push_back(&s);
+    return chosen;
+  }
+  for (const auto& t : tables) {
+    const auto slash = t.find('/');
+    if (slash == std::string::npos) {
+      bool any = false;  // a bare topic name: that topic of every robot
+      for (const auto& s : topics_) {
+        if (s.topic == t) {
+          chosen.push_back(&s);
+          any = true;
         }
-        if (!any) (void)rec.topic(rec.topics().empty() ? "" : rec.topics().front().robot, t);
-      } else {
-        chosen.push_back(&rec.topic(t.substr(0, slash), t.substr(slash + 1)));
       }
+      if (!any) (void)topic(topics_.empty() ? "" : topics_.front().robot, t);
+    } else {
+      chosen.push_back(&topic(t.substr(0, slash), t.substr(slash + 1)));
     }
   }
+  return chosen;
+}
+
+std::vector<fs::path> export_csv(const Recording& rec, const fs::path& dir,
+                                 const std::vector<std::string>& tables) {
+  const std::vector<const TopicSummary*> chosen = rec.select(tables);
   // Robot and topic names come from the file: data, never paths. Every one is checked before
   // anything is written (a crafted recording must not write outside `dir`).
   for (const TopicSummary* s : chosen) check_export_names(rec, *s);

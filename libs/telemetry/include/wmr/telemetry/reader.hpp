@@ -63,6 +63,10 @@ class Recording {
   /// @throws RecordingError naming the topic and listing the recorded ones.
   [[nodiscard]] const TopicSummary& topic(const std::string& robot, const std::string& topic) const;
   [[nodiscard]] std::vector<Gap> gaps() const;
+  /// The topics named by `tables` ("robot/topic", or a bare topic: that topic of every robot),
+  /// in that order; empty: every topic. @throws RecordingError for an unknown one.
+  [[nodiscard]] std::vector<const TopicSummary*> select(
+      const std::vector<std::string>& tables) const;
 
   /// Calls f(recv_ns, cells) for every row of `table` (every part, in order). Cells are in the
   /// order of the summary's `fields`.
@@ -108,5 +112,22 @@ class Recording {
 std::vector<std::filesystem::path> export_csv(const Recording& rec,
                                               const std::filesystem::path& dir,
                                               const std::vector<std::string>& tables = {});
+
+/// What export_mcap wrote.
+struct McapExport {
+  std::uint64_t messages = 0;
+  std::uint64_t bytes = 0;
+  std::size_t channels = 0;
+};
+
+/// Writes the recording (`tables` as for select()) as MCAP (docs/TELEMETRY.md, "MCAP"): one
+/// channel per robot topic, named like the DDS topic ("mario/pose"), its schema the topic type's
+/// IDL (`omgidl`), each message the CDR bytes DDS sends (`cdr`), log time and publish time the
+/// recorder's reception time, sequence the message's `seq` where it has one; the recording's
+/// metadata as a Metadata record `wmr-recording`. Messages are written in log-time order.
+/// @throws RecordingError for an unknown table or type, McapError when writing fails (an
+/// existing `out` is refused unless `overwrite`).
+McapExport export_mcap(const Recording& rec, const std::filesystem::path& out,
+                       const std::vector<std::string>& tables = {}, bool overwrite = false);
 
 }  // namespace wmr::telemetry

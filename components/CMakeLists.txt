@@ -4,7 +4,7 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(spdlog REQUIRED)
 
 set(WMR_COMPONENT_DIRS common robot odometry planner controller supervisor recorder
-    lockstep_check board)
+    lockstep_check board bridge)
 foreach(dir IN LISTS WMR_COMPONENT_DIRS)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})

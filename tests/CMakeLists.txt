@@ -1,13 +1,13 @@
 # Multi-process system tests (label "system"): the six processes of components/ launched by
 # wmr-run (tools/run) and wmr-launch (tools/launch), checked against the in-process simulator.
 # Scripts in system/; each test has its own DDS domain id: wmr-run picks a free one in 150..199,
-# wmr-bench-realtime in 140..149; fixed ones are 200..231 (218-223: security; 224-228: serial_realtime;
+# wmr-bench-realtime in 140..149; fixed ones are 200..231 (207-208: bridge; 218-223: security; 224-228: serial_realtime;
 # components/lockstep_check has 120..129,
 # components/robot 130..139 (130 refusals, 131 swap, 132 the bench_realtime smoke of tools/bench,
 # 133 free for hand runs), libs/bus 1..109); each test removes the Fast DDS
 # /dev/shm files its processes would leave (failing if there were any).
 set(WMR_SYSTEM_TARGETS wmr-sim wmr-run wmr-launch wmr-robot wmr-odometry wmr-planner wmr-controller
-                       wmr-supervisor wmr-recorder wmr-recording wmr-replay wmr-board)
+                       wmr-supervisor wmr-recorder wmr-recording wmr-replay wmr-board wmr-bridge)
 # A missing target is an error, not a quiet "no system tests": otherwise every system test could
 # vanish while the suite stays green.
 foreach(t IN LISTS WMR_SYSTEM_TARGETS)
@@ -133,6 +133,20 @@ add_test(NAME system.mcap.export_read_by_foxglove_libraries
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(system.mcap.export_read_by_foxglove_libraries PROPERTIES
                      LABELS "system;telemetry" TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# wmr-bridge during a real-time run, read by Foxglove's own client library (npm's
+# @foxglove/ws-protocol): the decoded poses equal the recording's; hostile requests are answered
+# and refused by name (domains 207, 208). Skipped (77) only without node or tools/js/node_modules.
+set(_bridge_domain 207)
+foreach(_backend fastdds cyclonedds)
+  add_test(NAME system.bridge.${_backend}
+           COMMAND ${WMR_SYS}/bridge.sh ${WMR_BIN} ${_bridge_domain}
+                   ${WMR_TASKS}/forward_parking_polar.yaml ${_backend}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(system.bridge.${_backend} PROPERTIES LABELS "system;telemetry" TIMEOUT 180
+                       SKIP_RETURN_CODE 77)
+  math(EXPR _bridge_domain "${_bridge_domain} + 1")
+endforeach()
 
 # The recorder benchmark runs (one robot, 20 Hz, 1 s) and loses nothing at the nominal load.
 if(TARGET wmr-bench-recorder)

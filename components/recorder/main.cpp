@@ -24,7 +24,6 @@
 // the drain going: it is not per period. The same for emergency_stop (state, latched: written
 // only when an operator raises or releases it).
 
-#include <fnmatch.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -145,18 +144,15 @@ std::unique_ptr<TopicRecorder> make_recorder(bus::Participant& p, telemetry::Rec
   });
 }
 
-/// The reader QoS that matches a topic's writers and loses nothing. The topics that are not per
-/// period (task, task_status, robot_status), in both modes: `command` (reliable, keep last 64,
-/// transient local: a late recorder still gets the tasks and the newest robot status; it matches
-/// robot_status's keep-last-1 `state` writers, which differ from it in depth only). The per-period
-/// topics: in lockstep the topic's own (reliable keep-all `lockstep`); in real time `command` for
-/// clock, the best-effort `radio` for wheel_cmd and encoders, and `telemetry` (reliable, deep) for
-/// the rest, also for the keep-last-1 `state` topics.
+/// The reader QoS that matches a topic's writers and loses nothing: in lockstep the per-period
+/// topics' own (reliable keep-all `lockstep`), else what every watcher uses
+/// (component::observer_qos: `command` for the topics that are not per period, also robot_status's
+/// keep-last-1 `state` writers, which differ from it in depth only).
 std::string_view reader_qos(const bus::TopicInfo& info, const wmr::component::Context& ctx) {
-  if (!info.per_period) return bus::qos::kCommand;
-  if (ctx.options.mode == wmr::component::Mode::kLockstep) return ctx.qos(info.suffix);
-  if (info.profile == bus::qos::kCommand || info.profile == bus::qos::kRadio) return info.profile;
-  return bus::qos::kTelemetry;
+  if (info.per_period && ctx.options.mode == wmr::component::Mode::kLockstep) {
+    return ctx.qos(info.suffix);
+  }
+  return wmr::component::observer_qos(info, ctx.options.mode);
 }
 
 std::string git_revision() {
@@ -174,17 +170,6 @@ std::string git_revision() {
 #else
   return "";
 #endif
-}
-
-/// Whether topic `robot/suffix` is chosen by `--topics` (empty: all).
-bool chosen(const std::vector<std::string>& patterns, const std::string& robot,
-            std::string_view suffix) {
-  if (patterns.empty()) return true;
-  const std::string s(suffix);
-  const std::string full = robot + "/" + s;
-  return std::any_of(patterns.begin(), patterns.end(), [&](const std::string& p) {
-    return ::fnmatch(p.c_str(), s.c_str(), 0) == 0 || ::fnmatch(p.c_str(), full.c_str(), 0) == 0;
-  });
 }
 
 std::string step_kind(wmr::task::StepKind k) {
@@ -256,19 +241,7 @@ fs::path recording_path(const Options& o) {
 }
 
 int record(wmr::component::Context& ctx, const Options& o) {
-  for (const auto& t : o.topics) {
-    bool known = false;
-    for (const auto& robot : ctx.options.robots) {
-      for (const auto& info : bus::kTopicTable) known = known || chosen({t}, robot, info.suffix);
-    }
-    if (!known) {
-      std::string list;
-      for (const auto& info : bus::kTopicTable)
-        list += (list.empty() ? "" : ", ") + std::string(info.suffix);
-      throw std::invalid_argument("--topics: '" + t +
-                                  "' matches no topic; expected names or patterns of: " + list);
-    }
-  }
+  wmr::component::check_topic_patterns(o.topics, ctx.options.robots);
   telemetry::WriterOptions wo;
   if (!(std::isfinite(o.split_mb) && o.split_mb >= 0.0)) {
     throw std::invalid_argument("--split-mb " + std::to_string(o.split_mb) + ": expected ≥ 0");
@@ -283,7 +256,7 @@ int record(wmr::component::Context& ctx, const Options& o) {
     for (const auto& robot : ctx.options.robots) {
       for (const auto& info : bus::kTopicTable) {
         if ((info.kind == bus::MessageKind::kClock) != clocks) continue;
-        if (!chosen(o.topics, robot, info.suffix)) continue;
+        if (!wmr::component::topic_chosen(o.topics, robot, info.suffix)) continue;
         recs.push_back(
             make_recorder(*ctx.participant, out, robot, info, reader_qos(info, ctx), end));
         // Not waited for: robot_status, and emergency_stop (nobody writes it unless it is raised).

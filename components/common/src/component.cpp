@@ -1,5 +1,6 @@
 #include "wmr/component/component.hpp"
 
+#include <fnmatch.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -85,6 +86,43 @@ void check_log_level(std::string_view level) {
   std::string list;
   for (const auto l : kLogLevels) list += (list.empty() ? "" : "|") + std::string(l);
   throw std::invalid_argument("log level '" + std::string(level) + "': expected one of " + list);
+}
+
+std::string_view observer_qos(const bus::TopicInfo& info, Mode mode) {
+  if (!info.per_period) return bus::qos::kCommand;
+  if (mode == Mode::kRealtime &&
+      (info.profile == bus::qos::kCommand || info.profile == bus::qos::kRadio)) {
+    return info.profile;
+  }
+  return bus::qos::kTelemetry;
+}
+
+bool topic_chosen(const std::vector<std::string>& patterns, const std::string& robot,
+                  std::string_view suffix) {
+  if (patterns.empty()) return true;
+  const std::string s(suffix);
+  const std::string full = robot + "/" + s;
+  return std::any_of(patterns.begin(), patterns.end(), [&](const std::string& p) {
+    return ::fnmatch(p.c_str(), s.c_str(), 0) == 0 || ::fnmatch(p.c_str(), full.c_str(), 0) == 0;
+  });
+}
+
+void check_topic_patterns(const std::vector<std::string>& patterns,
+                          const std::vector<std::string>& robots) {
+  for (const auto& t : patterns) {
+    bool known = false;
+    for (const auto& robot : robots) {
+      for (const auto& info : bus::kTopicTable)
+        known = known || topic_chosen({t}, robot, info.suffix);
+    }
+    if (!known) {
+      std::string list;
+      for (const auto& info : bus::kTopicTable)
+        list += (list.empty() ? "" : ", ") + std::string(info.suffix);
+      throw std::invalid_argument("--topics: '" + t +
+                                  "' matches no topic; expected names or patterns of: " + list);
+    }
+  }
 }
 
 std::string_view to_string(Mode m) {

@@ -73,8 +73,8 @@ McapExport export_mcap(const Recording& rec, const std::filesystem::path& out,
   for (const ChannelSpec& c : specs) {
     auto it = schema_ids.find(c.kind);
     if (it == schema_ids.end()) {
-      it = schema_ids.emplace(c.kind, w.add_schema(c.type, "omgidl", bus::idl_schema(c.kind)))
-               .first;
+      it =
+          schema_ids.emplace(c.kind, w.add_schema(c.type, "omgidl", bus::idl_schema(c.kind))).first;
     }
     w.add_channel(it->second, c.topic, "cdr", {{"qos_profile", c.qos}});
   }

@@ -289,10 +289,8 @@ void McapWriter::close() {
   });
   const std::uint64_t summary_offset_start = offset_;
   for (const auto& [op, where] : groups) {
-    emit(record(kSummaryOffset, Fields()
-                                    .num(static_cast<std::uint8_t>(op))
-                                    .num(where.first)
-                                    .num(where.second)));
+    emit(record(kSummaryOffset,
+                Fields().num(static_cast<std::uint8_t>(op)).num(where.first).num(where.second)));
   }
   // Footer: its CRC covers the summary up to and including summary_offset_start.
   Fields head;

@@ -123,9 +123,9 @@ TEST_F(Mcap, EveryOffsetLengthAndCrcOfTheSummaryHolds) {
   for (const auto& r : summary) {
     if (r.op == 0x0B) {  // Statistics
       EXPECT_EQ(num<std::uint64_t>(r.body, 0), 40U);
-      EXPECT_EQ(num<std::uint16_t>(r.body, 8), 1U);    // schemas
-      EXPECT_EQ(num<std::uint32_t>(r.body, 10), 2U);   // channels
-      EXPECT_EQ(num<std::uint32_t>(r.body, 18), 1U);   // metadata
+      EXPECT_EQ(num<std::uint16_t>(r.body, 8), 1U);   // schemas
+      EXPECT_EQ(num<std::uint32_t>(r.body, 10), 2U);  // channels
+      EXPECT_EQ(num<std::uint32_t>(r.body, 18), 1U);  // metadata
       EXPECT_EQ(num<std::uint64_t>(r.body, 26), 1000U);
       EXPECT_EQ(num<std::uint64_t>(r.body, 34), 1390U);
     }
@@ -216,7 +216,7 @@ TEST_F(Mcap, AKilledWriterLeavesEveryCompleteChunk) {
   ASSERT_GE(recs.size(), 2U);
   std::size_t chunks = 0;
   for (const auto& r : recs) chunks += r.op == 0x06 ? 1 : 0;
-  EXPECT_EQ(chunks, 10U);  // each 60-byte message closes a chunk of > 100 bytes
+  EXPECT_EQ(chunks, 10U);           // each 60-byte message closes a chunk of > 100 bytes
   EXPECT_EQ(recs.back().op, 0x07);  // the last complete record: a message index
 }
 

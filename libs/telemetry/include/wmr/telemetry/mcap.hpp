@@ -49,8 +49,7 @@ class McapWriter {
   ~McapWriter();
 
   /// A schema; ids count from 1.
-  std::uint16_t add_schema(std::string_view name, std::string_view encoding,
-                           std::string_view data);
+  std::uint16_t add_schema(std::string_view name, std::string_view encoding, std::string_view data);
   /// A channel on `schema_id` (0 = no schema); ids count from 0.
   std::uint16_t add_channel(std::uint16_t schema_id, std::string_view topic,
                             std::string_view message_encoding,

@@ -1,4 +1,4 @@
-# Shared by the robot's real-time tests (robot_swap.sh, robot_estop.sh): the processes a test
+# Shared by the real-time tests (robot_swap.sh, robot_estop.sh, bridge.sh): the processes a test
 # starts, each with its log and PID file in $WORK, all stopped (SIGTERM, by PID) at exit.
 # Source after tests/system/common.sh and after setting WORK; LOG_TAIL: lines of each log shown
 # when the test fails (default 12).

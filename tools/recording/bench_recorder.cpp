@@ -1,6 +1,7 @@
 // wmr-bench-recorder: the recorder's sustained throughput and cost (docs/PERFORMANCE.md).
 //
 //   wmr-bench-recorder [--robots N] [--rate HZ] [--seconds S] [--sweep] [--domain D] [--backend B]
+//   wmr-bench-recorder --publish-only [...]   the load alone, for another subscriber
 //
 // Starts a real wmr-recorder process (real time, robots r0..r{N-1}), publishes the seven
 // per-period topics of every robot (wheel_cmd, encoders, ground_truth, pose, reference,
@@ -43,6 +44,7 @@ struct Options {
   double rate = 20.0;
   double seconds = 10.0;
   bool sweep = false;
+  bool publish_only = false;
 };
 
 struct Result {
@@ -155,6 +157,48 @@ struct RobotWriters {
   bus::Writer<bus::Clock> clock;
 };
 
+/// Publishes `periods` periods of every robot at `rate`; returns when it started.
+SteadyClock::time_point publish_periods(std::vector<std::unique_ptr<RobotWriters>>& writers,
+                                        double rate, std::uint32_t periods) {
+  const auto t0 = SteadyClock::now();
+  for (std::uint32_t k = 0; k < periods; ++k) {
+    std::this_thread::sleep_until(t0 + std::chrono::duration_cast<SteadyClock::duration>(
+                                           std::chrono::duration<double>(k / rate)));
+    const std::int64_t stamp =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(SteadyClock::now() - t0).count();
+    for (auto& w : writers) w->publish(k, stamp);
+  }
+  return t0;
+}
+
+/// --publish-only: the load alone, for another subscriber (tools/bench/bridge.sh measures
+/// wmr-bridge with it): waits until every writer has a reader, then publishes.
+int publish_only(wmr::component::Context& ctx, const Options& o) {
+  std::vector<std::unique_ptr<RobotWriters>> writers;
+  for (int r = 0; r < o.robots; ++r)
+    writers.push_back(std::make_unique<RobotWriters>(*ctx.participant, "r" + std::to_string(r)));
+  const auto deadline = SteadyClock::now() + std::chrono::seconds(15);
+  for (;;) {
+    bool all = true;
+    for (const auto& w : writers) all = all && w->matched(1);
+    if (all) break;
+    if (SteadyClock::now() > deadline) {
+      throw std::runtime_error("no reader for every topic of r0..r" + std::to_string(o.robots - 1) +
+                               " in 15 s (start the subscriber first, on the same domain)");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // its side of discovery
+  const auto periods = static_cast<std::uint32_t>(o.rate * o.seconds);
+  const auto t0 = publish_periods(writers, o.rate, periods);
+  std::printf("published %llu samples (%d robots x %d topics x %u periods) in %.2f s\n",
+              static_cast<unsigned long long>(periods) * RobotWriters::kTopics *
+                  static_cast<unsigned long long>(o.robots),
+              o.robots, RobotWriters::kTopics, periods,
+              std::chrono::duration<double>(SteadyClock::now() - t0).count());
+  return 0;
+}
+
 Result measure(wmr::component::Context& ctx, int robots, double rate, double seconds) {
   const fs::path dir =
       fs::temp_directory_path() / ("wmr-bench-recorder-" + std::to_string(::getpid()));
@@ -207,14 +251,7 @@ Result measure(wmr::component::Context& ctx, int robots, double rate, double sec
   res.rate = rate;
   const auto periods = static_cast<std::uint32_t>(rate * seconds);
   const double cpu0 = cpu_seconds(pid);
-  const auto t0 = SteadyClock::now();
-  for (std::uint32_t k = 0; k < periods; ++k) {
-    std::this_thread::sleep_until(t0 + std::chrono::duration_cast<SteadyClock::duration>(
-                                           std::chrono::duration<double>(k / rate)));
-    const std::int64_t stamp =
-        std::chrono::duration_cast<std::chrono::nanoseconds>(SteadyClock::now() - t0).count();
-    for (auto& w : writers) w->publish(k, stamp);
-  }
+  const auto t0 = publish_periods(writers, rate, periods);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the last samples on their way
   res.wall_s = std::chrono::duration<double>(SteadyClock::now() - t0).count();
   res.cpu_s = cpu_seconds(pid) - cpu0;
@@ -245,6 +282,7 @@ void print(const Result& r) {
 }
 
 int bench(wmr::component::Context& ctx, const Options& o) {
+  if (o.publish_only) return publish_only(ctx, o);
   std::printf("%7s %8s %12s %10s %10s %8s %9s %9s %9s\n", "robots", "rate_hz", "samples/s",
               "offered", "recorded", "lost", "seq_gaps", "cpu_%", "rss_MB");
   if (!o.sweep) {
@@ -281,6 +319,8 @@ int main(int argc, char** argv) {
             ->check(CLI::Range(0.5, 3600.0))
             ->capture_default_str();
         app.add_flag("--sweep", o.sweep, "1 and 10 robots at 20 Hz, then rising rates");
+        app.add_flag("--publish-only", o.publish_only,
+                     "start no recorder: publish the load for another subscriber (bench bridge)");
       },
       [&](wmr::component::Context& ctx) { return bench(ctx, o); });
 }

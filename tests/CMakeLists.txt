@@ -148,6 +148,16 @@ foreach(_backend fastdds cyclonedds)
   math(EXPR _bridge_domain "${_bridge_domain} + 1")
 endforeach()
 
+# The bridge and export benchmarks run and print their rows (tools/wmr bench bridge|export;
+# the bridge bench on domain 209, 2 s, one robot: nothing dropped, ≥ 95 % delivered — a sample
+# published while the discovery of the load's participant completes may be missed).
+add_test(NAME system.bench.bridge_smoke
+         COMMAND sh -c "'${PROJECT_SOURCE_DIR}/tools/bench/bridge.sh' '${WMR_BIN}' 1 2 fastdds 209 | tee /dev/stderr | awk 'NR == 2 && $1 == 1 && $2 == 11 && $3 == 280 && $4 >= 266 && $11 == 0 { ok = 1 } END { exit !ok }'")
+set_tests_properties(system.bench.bridge_smoke PROPERTIES LABELS "bench" TIMEOUT 60)
+add_test(NAME system.bench.export_smoke
+         COMMAND sh -c "'${PROJECT_SOURCE_DIR}/tools/bench/export.sh' '${WMR_BIN}' '' 2 | tee /dev/stderr | grep -q 'samples/s'")
+set_tests_properties(system.bench.export_smoke PROPERTIES LABELS "bench" TIMEOUT 60)
+
 # The recorder benchmark runs (one robot, 20 Hz, 1 s) and loses nothing at the nominal load.
 if(TARGET wmr-bench-recorder)
   add_test(NAME system.recording.bench_smoke

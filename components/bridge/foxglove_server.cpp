@@ -94,6 +94,8 @@ class Session : public std::enable_shared_from_this<Session> {
 
   void start() {
     beast::error_code ec;
+    // Small frames, sent as they come: without this, Nagle + delayed ACK hold one up to 40 ms.
+    ws_.next_layer().socket().set_option(tcp::no_delay(true), ec);
     const auto peer = ws_.next_layer().socket().remote_endpoint(ec);
     peer_ = ec ? "?" : peer.address().to_string() + ":" + std::to_string(peer.port());
     ws_.next_layer().expires_after(std::chrono::seconds(10));

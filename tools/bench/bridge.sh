@@ -27,7 +27,7 @@ for n in ${ROBOTS//,/ }; do
   for _ in $(seq 200); do grep -q "serving" "$WORK/bridge.log" && break; sleep 0.05; done
   port="$(grep -o 'ws://127.0.0.1:[0-9]*' "$WORK/bridge.log" | sed 's/.*://')"
   [[ -n "$port" ]] || { cat "$WORK/bridge.log"; exit 1; }
-  node "$JS/bridge_client.mjs" bench "ws://127.0.0.1:$port" $((SECONDS_ + 3)) > "$WORK/client.json" &
+  node "$JS/bridge_client.mjs" bench "ws://127.0.0.1:$port" $((SECONDS_ + 60)) > "$WORK/client.json" &
   client=$!
   for _ in $(seq 200); do
     [[ "$(grep -c "subscribed to" "$WORK/bridge.log")" -ge $((n * 11)) ]] && break
@@ -40,7 +40,9 @@ for n in ${ROBOTS//,/ }; do
   cpu1="$(cpu_s "$bridge")"
   t1="$(date +%s.%N)"
   rss="$(awk '/VmHWM/ { print $2 / 1024 }' "/proc/$bridge/status")"
-  wait "$client"
+  sleep 0.5  # the last frames on their way
+  kill -TERM "$client"; wait "$client"
+  [[ -n "${WMR_BENCH_VERBOSE:-}" ]] && cat "$WORK/client.json" >&2
   kill -TERM "$bridge"; wait "$bridge"; bridge=""
   /usr/bin/python3 - "$WORK/bridge.json" "$WORK/client.json" "$WORK/load.txt" "$n" "$cpu0" "$cpu1" "$t0" "$t1" "$rss" <<'PY'
 import json, sys

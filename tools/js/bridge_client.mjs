@@ -5,8 +5,9 @@
 //   node bridge_client.mjs samples URL TOPIC N [TIMEOUT_S]   N messages of TOPIC, one JSON line each
 //   node bridge_client.mjs hostile URL                       bad requests get status errors, the
 //                                                            connection keeps working
-//   node bridge_client.mjs bench URL SECONDS                 every channel; JSON: messages, rate,
-//                                                            latency writer stamp -> here (us)
+//   node bridge_client.mjs bench URL SECONDS                 every channel, until SECONDS or SIGTERM;
+//                                                            JSON: messages (per channel), latency
+//                                                            writer stamp -> here (us)
 //
 // Exit 0 on success; 1 with the reason on stderr.
 import wsProtocol from "@foxglove/ws-protocol";
@@ -102,27 +103,34 @@ if (mode === "hostile") {
 }
 
 if (mode === "bench") {
+  // Until SECONDS passed or SIGTERM/SIGINT (tools/bench/bridge.sh stops it after the load).
   const seconds = Number(rest[0] ?? 10);
   const lat = [];
+  const perChannel = {};
+  const subs = new Map();
   let messages = 0;
   let started;
+  const report = () => {
+    const wall = (performance.now() - (started ?? performance.now())) / 1e3;
+    lat.sort((a, b) => a - b);
+    const q = (p) => (lat.length ? lat[Math.floor(p * (lat.length - 1))] : null);
+    console.log(JSON.stringify({ channels: channels.size, messages, per_s: messages / wall, per_channel: perChannel, median_us: q(0.5), p99_us: q(0.99) }));
+    process.exit(0);
+  };
+  process.on("SIGTERM", report);
+  process.on("SIGINT", report);
+  setTimeout(report, seconds * 1000);
   client.on("advertise", (list) => {
     for (const ch of list) {
       channels.set(ch.id, ch);
-      client.subscribe(ch.id);
+      subs.set(client.subscribe(ch.id), ch.topic);
     }
     started = performance.now();
-    setTimeout(() => {
-      const wall = (performance.now() - started) / 1e3;
-      lat.sort((a, b) => a - b);
-      const q = (p) => (lat.length ? lat[Math.floor(p * (lat.length - 1))] : null);
-      console.log(JSON.stringify({ channels: channels.size, messages, per_s: messages / wall, median_us: q(0.5), p99_us: q(0.99) }));
-      process.exit(0);
-    }, seconds * 1000);
   });
-  client.on("message", ({ timestamp, data }) => {
+  client.on("message", ({ subscriptionId, timestamp }) => {
     ++messages;
+    const topic = subs.get(subscriptionId);
+    perChannel[topic] = (perChannel[topic] ?? 0) + 1;
     lat.push(Number(nowNs() - timestamp) / 1e3);
-    void data;
   });
 }

@@ -2,6 +2,7 @@
 /// @file Internals shared by the backends (not installed, not for components): resolved options,
 /// profile files, the address guard's rules, status counters.
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -226,10 +227,34 @@ class RemoteEndpoints {
   struct Info {
     std::string topic;
     std::string type;
-    std::string kind;  ///< "writer" or "reader"
+    std::string kind;         ///< "writer" or "reader"
+    std::string participant;  ///< the backend's id of its participant (its GUID as text)
+    std::string reliability;  ///< as DiscoveredEndpoint::reliability
+    std::string durability;   ///< as DiscoveredEndpoint::durability
   };
   void add(const std::string& id, Info info) { remotes_[id] = std::move(info); }
   void remove(const std::string& id) { remotes_.erase(id); }
+  /// Forgets the endpoints of a participant that is gone.
+  void remove_participant(const std::string& participant) {
+    std::erase_if(remotes_, [&](const auto& r) { return r.second.participant == participant; });
+  }
+  /// Every remote endpoint, with its participant's name from `names` (participant id → name;
+  /// an endpoint whose participant is not there is left out: not yet discovered, or gone),
+  /// sorted (discovered_endpoints()).
+  [[nodiscard]] std::vector<DiscoveredEndpoint> list(
+      const std::map<std::string, std::string>& names) const {
+    std::vector<DiscoveredEndpoint> out;
+    for (const auto& [id, r] : remotes_) {
+      const auto name = names.find(r.participant);
+      if (name == names.end()) continue;
+      out.push_back({r.topic, r.type,
+                     r.kind == "writer" ? DiscoveredEndpoint::Kind::kWriter
+                                        : DiscoveredEndpoint::Kind::kReader,
+                     name->second, r.reliability, r.durability});
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  }
   /// Reports every known remote endpoint of `topic` with another type than `local_type` to `s`.
   void check_new(EndpointState& s, const std::string& topic, const std::string& local_type) const {
     for (const auto& [id, r] : remotes_) {

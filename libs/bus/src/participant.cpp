@@ -62,6 +62,10 @@ std::string_view to_string(EventKind k) noexcept {
   return "?";
 }
 
+std::string_view to_string(DiscoveredEndpoint::Kind k) noexcept {
+  return k == DiscoveredEndpoint::Kind::kWriter ? "writer" : "reader";
+}
+
 namespace internal {
 
 namespace {

@@ -34,6 +34,7 @@ enum Domain : std::uint32_t {
   kSuiteKeyedInstances = 20,
   kSuiteAcks = 21,
   kSuiteRobotStatus = 22,
+  kSuiteDiscoveredEndpoints = 23,
   kSuiteLast = 39,
   // test_interop.cpp
   kInteropFastToCyclone = 81,
@@ -41,6 +42,7 @@ enum Domain : std::uint32_t {
   kInteropRadio = 83,
   kInteropRobotStatus = 84,
   kInteropParticipantNames = 85,
+  kInteropDiscoveredEndpoints = 86,
   // test_fastdds.cpp
   kFastFlowMeasured = 90,
   kFastFlowUnlimited = 91,

@@ -85,6 +85,27 @@ TEST(Interop, ParticipantNamesAreSeenAcrossVendors) {
   EXPECT_EQ(cyclone->remote_participants(), std::vector<std::string>{});
 }
 
+TEST(Interop, DiscoveredEndpointsAcrossVendors) {
+  // wmr topic list on either backend sees the writers and readers of the other.
+  auto fo = options(kInteropDiscoveredEndpoints, "fastdds");
+  fo.name = "fast";
+  auto co = options(kInteropDiscoveredEndpoints, "cyclonedds");
+  co.name = "cyclone";
+  auto fast = make_participant(fo);
+  auto cyclone = make_participant(co);
+  Writer<Pose> fast_w(*fast, "x/pose", qos::kState);
+  Reader<EncoderSample> cyclone_r(*cyclone, "x/encoders", qos::kRadio);
+  using K = DiscoveredEndpoint::Kind;
+  const std::vector<DiscoveredEndpoint> by_cyclone{
+      {"x/pose", "wmr::msg::Pose", K::kWriter, "fast", "reliable", "transient_local"}};
+  const std::vector<DiscoveredEndpoint> by_fast{
+      {"x/encoders", "wmr::msg::EncoderSample", K::kReader, "cyclone", "best_effort", "volatile"}};
+  EXPECT_TRUE(wait_until([&] { return cyclone->discovered_endpoints() == by_cyclone; }, 10s))
+      << cyclone->discovered_endpoints().size() << " endpoints seen by cyclone";
+  EXPECT_TRUE(wait_until([&] { return fast->discovered_endpoints() == by_fast; }, 10s))
+      << fast->discovered_endpoints().size() << " endpoints seen by fast";
+}
+
 TEST(Interop, RadioProfileBothWays) {
   // Best effort with deadline and lifespan, keyed: the profile of wheel_cmd and encoders.
   auto fast = make_participant(options(kInteropRadio, "fastdds"));

@@ -2,8 +2,10 @@
 // ROS 2's test_rmw_implementation does). Every test has its own domain (test_domains.hpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <mutex>
+#include <optional>
 
 #include "test_support.hpp"
 
@@ -355,6 +357,48 @@ TEST(BusErrors, UnmatchedTypesAcrossParticipantsAreReported) {
     EXPECT_NE(detail.find("wmr::msg::WheelCommand"), std::string::npos) << detail;
     EXPECT_NE(detail.find("wmr::msg::Pose"), std::string::npos) << detail;
   }
+}
+
+// ---- discovery: what `wmr topic list` shows ----
+
+TEST(BusDiscovery, DiscoveredEndpointsListTheOtherParticipantsWritersAndReaders) {
+  auto pub = participant(kSuiteDiscoveredEndpoints, "pub");
+  auto sub = participant(kSuiteDiscoveredEndpoints, "sub");
+  auto watcher = participant(kSuiteDiscoveredEndpoints, "watcher");
+  std::optional<Writer<Pose>> pose_w;
+  pose_w.emplace(*pub, "suite/pose", qos::kState);
+  Writer<EncoderSample> enc_w(*pub, "suite/encoders", qos::kRadio);
+  Reader<Pose> pose_r(*sub, "suite/pose", qos::kTelemetry);
+  using K = DiscoveredEndpoint::Kind;
+  const std::vector<DiscoveredEndpoint> expected{
+      {"suite/encoders", "wmr::msg::EncoderSample", K::kWriter, "pub", "best_effort", "volatile"},
+      {"suite/pose", "wmr::msg::Pose", K::kWriter, "pub", "reliable", "transient_local"},
+      {"suite/pose", "wmr::msg::Pose", K::kReader, "sub", "reliable", "volatile"},
+  };
+  std::vector<DiscoveredEndpoint> seen;
+  if (!wait_until([&] { return (seen = watcher->discovered_endpoints()) == expected; }, 10s)) {
+    std::string text;
+    for (const auto& e : seen) {
+      text += e.topic + " " + e.type + " " + std::string(to_string(e.kind)) + " " + e.participant +
+              " " + e.reliability + " " + e.durability + "\n";
+    }
+    ADD_FAILURE() << "the watcher sees:\n" << text;
+  }
+  // A participant's own endpoints are not listed; the others' are.
+  std::vector<DiscoveredEndpoint> by_sub;
+  EXPECT_TRUE(wait_until([&] { return (by_sub = sub->discovered_endpoints()).size() == 2; }, 10s));
+  for (const auto& e : by_sub) EXPECT_EQ(e.participant, "pub") << e.topic;
+  // A writer that goes away is no longer listed.
+  pose_w.reset();
+  EXPECT_TRUE(wait_until(
+      [&] {
+        const auto now = watcher->discovered_endpoints();
+        return now.size() == 2 &&
+               std::none_of(now.begin(), now.end(), [](const DiscoveredEndpoint& e) {
+                 return e.kind == K::kWriter && e.topic == "suite/pose";
+               });
+      },
+      10s));
 }
 
 TEST(BusErrors, MalformedDdsProfileFileIsAClearError) {

@@ -201,27 +201,15 @@ class CycloneParticipant final : public Participant {
     return out;
   }
   [[nodiscard]] std::vector<std::string> remote_participants() const override {
-    // The DCPSParticipant builtin topic keeps one instance per participant: read them all.
     std::vector<std::string> out;
-    constexpr int kMax = 64;
-    void* samples[kMax] = {};
-    dds_sample_info_t infos[kMax];
-    const dds_return_t n = dds_read(participants_, samples, infos, kMax, kMax);
-    for (dds_return_t i = 0; i < n; ++i) {
-      if (!infos[i].valid_data || infos[i].instance_state != DDS_IST_ALIVE) continue;
-      const auto* p = static_cast<const dds_builtintopic_participant_t*>(samples[i]);
-      if (std::equal(std::begin(p->key.v), std::end(p->key.v), std::begin(guid_.v))) continue;
-      char* name = nullptr;
-      if (p->qos != nullptr && dds_qget_entity_name(p->qos, &name) && name != nullptr) {
-        out.emplace_back(name);
-        dds_free(name);
-      } else {
-        out.emplace_back();
-      }
-    }
-    if (n > 0) dds_return_loan(participants_, samples, n);
+    for (auto& [guid, name] : participant_names()) out.push_back(std::move(name));
     std::sort(out.begin(), out.end());
     return out;
+  }
+  [[nodiscard]] std::vector<DiscoveredEndpoint> discovered_endpoints() const override {
+    const auto names = participant_names();
+    const std::lock_guard lock(mutex_);
+    return remotes_.list(names);
   }
 
   std::unique_ptr<detail::WriterBackend> create_writer(const detail::EndpointSpec& spec) override;
@@ -282,6 +270,29 @@ class CycloneParticipant final : public Participant {
     internal::TopicEndpoints endpoints;
   };
 
+  /// The other participants of the domain, alive: GUID (guid_text) → name. The DCPSParticipant
+  /// builtin topic keeps one instance per participant: read them all.
+  [[nodiscard]] std::map<std::string, std::string> participant_names() const {
+    std::map<std::string, std::string> names;
+    constexpr int kMax = 64;
+    void* samples[kMax] = {};
+    dds_sample_info_t infos[kMax];
+    const dds_return_t n = dds_read(participants_, samples, infos, kMax, kMax);
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!infos[i].valid_data || infos[i].instance_state != DDS_IST_ALIVE) continue;
+      const auto* p = static_cast<const dds_builtintopic_participant_t*>(samples[i]);
+      if (std::equal(std::begin(p->key.v), std::end(p->key.v), std::begin(guid_.v))) continue;
+      char* name = nullptr;
+      auto& entry = names[guid_text(p->key)];
+      if (p->qos != nullptr && dds_qget_entity_name(p->qos, &name) && name != nullptr) {
+        entry = name;
+        dds_free(name);
+      }
+    }
+    if (n > 0) dds_return_loan(participants_, samples, n);
+    return names;
+  }
+
   // Discovery of endpoints (the DCPSPublication/DCPSSubscription builtin topics): a topic name
   // with another type is reported (DDS just never matches them).
   static void on_builtin(dds_entity_t reader, void* arg) {
@@ -301,7 +312,14 @@ class CycloneParticipant final : public Participant {
         if (!infos[i].valid_data) continue;
         const auto* e = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
         if (e->topic_name == nullptr || e->type_name == nullptr) continue;
-        self->remotes_.add(id, {e->topic_name, e->type_name, std::string(kind)});
+        // The builtin-topic readers of the other participants of this process (this backend's
+        // own discovery readers): Cyclone's, local, never on the wire.
+        if (std::string_view(e->type_name).starts_with("org::eclipse::cyclonedds::builtin::")) {
+          continue;
+        }
+        self->remotes_.add(
+            id, {e->topic_name, e->type_name, std::string(kind), guid_text(e->participant_key),
+                 reliability_name(e->qos), durability_name(e->qos)});
         if (auto it = self->topics_.find(e->topic_name); it != self->topics_.end()) {
           it->second.endpoints.check(it->first, it->second.type, e->type_name, kind);
         }
@@ -310,10 +328,41 @@ class CycloneParticipant final : public Participant {
       std::fill(std::begin(samples), std::end(samples), nullptr);
     }
   }
+  static std::string guid_text(const dds_guid_t& g) {
+    static constexpr char kHex[] = "0123456789abcdef";
+    std::string out;
+    for (const unsigned char b : g.v) {
+      out += kHex[b >> 4];
+      out += kHex[b & 15];
+    }
+    return out;
+  }
+  static std::string reliability_name(const dds_qos_t* q) {
+    dds_reliability_kind_t k = DDS_RELIABILITY_BEST_EFFORT;
+    dds_duration_t blocking = 0;
+    if (q == nullptr || !dds_qget_reliability(q, &k, &blocking)) return "";
+    return k == DDS_RELIABILITY_RELIABLE ? "reliable" : "best_effort";
+  }
+  static std::string durability_name(const dds_qos_t* q) {
+    dds_durability_kind_t k = DDS_DURABILITY_VOLATILE;
+    if (q == nullptr || !dds_qget_durability(q, &k)) return "";
+    switch (k) {
+      case DDS_DURABILITY_VOLATILE:
+        return "volatile";
+      case DDS_DURABILITY_TRANSIENT_LOCAL:
+        return "transient_local";
+      case DDS_DURABILITY_TRANSIENT:
+        return "transient";
+      case DDS_DURABILITY_PERSISTENT:
+        return "persistent";
+    }
+    return "?";
+  }
+
   internal::ResolvedOptions options_;
   std::map<std::string, internal::QosProfile> profiles_;
   std::vector<std::string> names_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   dds_entity_t participant_ = 0;
   dds_entity_t publications_ = 0;
   dds_entity_t subscriptions_ = 0;

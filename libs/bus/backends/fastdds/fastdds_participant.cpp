@@ -139,6 +139,11 @@ class FastParticipant final : public Participant, private dds::DomainParticipant
     return out;
   }
 
+  [[nodiscard]] std::vector<DiscoveredEndpoint> discovered_endpoints() const override {
+    const std::lock_guard lock(mutex_);
+    return remotes_.list(participants_);
+  }
+
   std::unique_ptr<detail::WriterBackend> create_writer(const detail::EndpointSpec& spec) override;
   std::unique_ptr<detail::ReaderBackend> create_reader(const detail::EndpointSpec& spec) override;
 
@@ -228,6 +233,7 @@ class FastParticipant final : public Participant, private dds::DomainParticipant
       participants_[id.str()] = info.info.m_participantName.to_string();
     } else {
       participants_.erase(id.str());
+      remotes_.remove_participant(id.str());
     }
   }
 
@@ -236,28 +242,56 @@ class FastParticipant final : public Participant, private dds::DomainParticipant
   void on_publisher_discovery(dds::DomainParticipant*,
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
     using S = eprosima::fastrtps::rtps::WriterDiscoveryInfo;
-    discovered(info.status == S::DISCOVERED_WRITER, info.status == S::REMOVED_WRITER,
-               info.info.guid(), info.info.topicName().to_string(),
-               info.info.typeName().to_string(), "writer");
+    const auto& q = info.info.m_qos;
+    discovered(info.status == S::DISCOVERED_WRITER, info.status == S::CHANGED_QOS_WRITER,
+               info.status == S::REMOVED_WRITER, info.info.guid(),
+               info.info.topicName().to_string(), info.info.typeName().to_string(), "writer",
+               q.m_reliability.kind, q.m_durability.kind);
   }
   void on_subscriber_discovery(dds::DomainParticipant*,
                                eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
     using S = eprosima::fastrtps::rtps::ReaderDiscoveryInfo;
-    discovered(info.status == S::DISCOVERED_READER, info.status == S::REMOVED_READER,
-               info.info.guid(), info.info.topicName().to_string(),
-               info.info.typeName().to_string(), "reader");
+    const auto& q = info.info.m_qos;
+    discovered(info.status == S::DISCOVERED_READER, info.status == S::CHANGED_QOS_READER,
+               info.status == S::REMOVED_READER, info.info.guid(),
+               info.info.topicName().to_string(), info.info.typeName().to_string(), "reader",
+               q.m_reliability.kind, q.m_durability.kind);
   }
-  void discovered(bool added, bool removed, const eprosima::fastrtps::rtps::GUID_t& guid,
-                  const std::string& topic, const std::string& type, const char* kind) {
+  void discovered(bool added, bool changed, bool removed,
+                  const eprosima::fastrtps::rtps::GUID_t& guid, const std::string& topic,
+                  const std::string& type, const char* kind,
+                  dds::ReliabilityQosPolicyKind reliability,
+                  dds::DurabilityQosPolicyKind durability) {
+    namespace rtps = eprosima::fastrtps::rtps;
     std::ostringstream id;
     id << guid;
+    std::ostringstream owner;  // the key of participants_
+    owner << rtps::GUID_t(guid.guidPrefix, rtps::c_EntityId_RTPSParticipant);
     const std::lock_guard lock(mutex_);
     if (removed) remotes_.remove(id.str());
-    if (!added) return;
-    remotes_.add(id.str(), {topic, type, kind});
+    if (!added && !changed) return;
+    remotes_.add(id.str(), {topic, type, kind, owner.str(), reliability_name(reliability),
+                            durability_name(durability)});
+    if (!added) return;  // a change of QoS: the type clash, if any, was reported already
     if (auto it = topics_.find(topic); it != topics_.end()) {
       it->second.endpoints.check(topic, it->second.type, type, kind);
     }
+  }
+  static std::string reliability_name(dds::ReliabilityQosPolicyKind k) {
+    return k == dds::RELIABLE_RELIABILITY_QOS ? "reliable" : "best_effort";
+  }
+  static std::string durability_name(dds::DurabilityQosPolicyKind k) {
+    switch (k) {
+      case dds::VOLATILE_DURABILITY_QOS:
+        return "volatile";
+      case dds::TRANSIENT_LOCAL_DURABILITY_QOS:
+        return "transient_local";
+      case dds::TRANSIENT_DURABILITY_QOS:
+        return "transient";
+      case dds::PERSISTENT_DURABILITY_QOS:
+        return "persistent";
+    }
+    return "?";
   }
 
   void destroy() noexcept {
@@ -270,7 +304,9 @@ class FastParticipant final : public Participant, private dds::DomainParticipant
 
   internal::ResolvedOptions options_;
   mutable std::mutex mutex_;
-  std::map<std::string, std::string> participants_;  ///< remote participants: GUID → name
+  /// Remote participants: GUID → name (Fast DDS does not report this one: its own endpoints,
+  /// if discovery reports them, are left out of discovered_endpoints() by that).
+  std::map<std::string, std::string> participants_;
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;

@@ -148,6 +148,20 @@ struct SampleInfo {
   std::int64_t source_timestamp_ns = 0;  ///< writer's clock (CLOCK_REALTIME), ns
 };
 
+/// A writer or reader of another participant, as discovery announced it (discovered_endpoints()).
+struct DiscoveredEndpoint {
+  enum class Kind : std::uint8_t { kWriter, kReader };
+  std::string topic;  ///< full DDS topic name, e.g. "mario/pose" (any topic, not only wmr's)
+  std::string type;   ///< DDS type name, e.g. "wmr::msg::Pose"
+  Kind kind = Kind::kWriter;
+  std::string participant;  ///< its participant's name (ParticipantOptions::name of the other)
+  std::string reliability;  ///< "reliable" or "best_effort", as in deploy/qos/
+  std::string durability;   ///< "volatile", "transient_local", "transient" or "persistent"
+
+  friend auto operator<=>(const DiscoveredEndpoint&, const DiscoveredEndpoint&) = default;
+};
+std::string_view to_string(DiscoveredEndpoint::Kind k) noexcept;
+
 namespace detail {
 
 /// What Writer<T>/Reader<T> ask a backend for.
@@ -200,6 +214,12 @@ class Participant : public std::enable_shared_from_this<Participant> {
   /// and not gone, of either vendor, sorted; a name shared by several appears once per
   /// participant.
   [[nodiscard]] virtual std::vector<std::string> remote_participants() const = 0;
+  /// The writers and readers of the other participants of the domain (of either vendor)
+  /// discovered so far and not gone, on every topic, sorted by topic, type, kind, participant.
+  /// This participant's own endpoints are not listed. An endpoint is listed once its
+  /// participant is known (remote_participants()). Thread-safe; takes a lock that discovery
+  /// holds briefly, copies, does not wait for the network.
+  [[nodiscard]] virtual std::vector<DiscoveredEndpoint> discovered_endpoints() const = 0;
   /// Addresses of this machine, beyond loopback and the allowed ones, on which this participant
   /// receives all the same, as "address (interface)": Cyclone DDS 0.10 binds its receive sockets
   /// to 0.0.0.0 whatever its configuration (docs/BUS.md). Empty for Fast DDS, which binds only

@@ -76,3 +76,25 @@ profiles:
     lifespan_ms: infinite
     liveliness: automatic
     lease_ms: infinite
+  # What a live tool (wmr topic echo/hz) reads with: best effort, keep last 16, volatile, no deadline,
+  # lease infinite: matches every writer of every profile and never slows one down.
+  monitor:
+    reliability: best_effort
+    history: keep_last
+    depth: 16
+    durability: volatile
+    deadline_ms: infinite
+    lifespan_ms: infinite
+    liveliness: automatic
+    lease_ms: infinite
+  # Reliable, keep last 1, transient local, no deadline, lease infinite: matches every reliable
+  # transient-local writer (state, command, lockstep) and gets its newest sample at once.
+  monitor_latched:
+    reliability: reliable
+    history: keep_last
+    depth: 1
+    durability: transient_local
+    deadline_ms: infinite
+    lifespan_ms: infinite
+    liveliness: automatic
+    lease_ms: infinite

@@ -169,6 +169,52 @@
       </times>
     </data_writer>
 
+    <!-- monitor: what a live tool (wmr topic echo/hz) reads with: best effort, keep last 16, volatile, no
+         deadline, lease infinite: it matches every writer of every profile and never slows one down
+         (no acknowledgements). Reader side only in use; the writer side mirrors it. -->
+    <data_writer profile_name="monitor">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline>
+          <period><sec>DURATION_INFINITY</sec><nanosec>DURATION_INFINITY</nanosec></period>
+        </deadline>
+        <lifespan>
+          <duration><sec>DURATION_INFINITY</sec><nanosec>DURATION_INFINITY</nanosec></duration>
+        </lifespan>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>DURATION_INFINITY</sec><nanosec>DURATION_INFINITY</nanosec></lease_duration>
+        </liveliness>
+      </qos>
+    </data_writer>
+
+    <!-- monitor_latched: reliable, keep last 1, transient local, no deadline, lease infinite: matches
+         every reliable transient-local writer (state, command, lockstep) and gets its newest sample at
+         once, as a late joiner; keep last 1, so it never holds a keep-all writer back. -->
+    <data_writer profile_name="monitor_latched">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <deadline>
+          <period><sec>DURATION_INFINITY</sec><nanosec>DURATION_INFINITY</nanosec></period>
+        </deadline>
+        <lifespan>
+          <duration><sec>DURATION_INFINITY</sec><nanosec>DURATION_INFINITY</nanosec></duration>
+        </lifespan>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>DURATION_INFINITY</sec><nanosec>DURATION_INFINITY</nanosec></lease_duration>
+        </liveliness>
+      </qos>
+    </data_writer>
+
     <!-- radio (reader side) -->
     <data_reader profile_name="radio">
       <topic>
@@ -280,6 +326,48 @@
     <data_reader profile_name="lockstep">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <deadline>
+          <period><sec>DURATION_INFINITY</sec><nanosec>DURATION_INFINITY</nanosec></period>
+        </deadline>
+        <lifespan>
+          <duration><sec>DURATION_INFINITY</sec><nanosec>DURATION_INFINITY</nanosec></duration>
+        </lifespan>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>DURATION_INFINITY</sec><nanosec>DURATION_INFINITY</nanosec></lease_duration>
+        </liveliness>
+      </qos>
+    </data_reader>
+
+    <!-- monitor (reader side) -->
+    <data_reader profile_name="monitor">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline>
+          <period><sec>DURATION_INFINITY</sec><nanosec>DURATION_INFINITY</nanosec></period>
+        </deadline>
+        <lifespan>
+          <duration><sec>DURATION_INFINITY</sec><nanosec>DURATION_INFINITY</nanosec></duration>
+        </lifespan>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>DURATION_INFINITY</sec><nanosec>DURATION_INFINITY</nanosec></lease_duration>
+        </liveliness>
+      </qos>
+    </data_reader>
+
+    <!-- monitor_latched (reader side) -->
+    <data_reader profile_name="monitor_latched">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

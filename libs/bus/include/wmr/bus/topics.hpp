@@ -18,8 +18,15 @@ inline constexpr std::string_view kRadioFlow =
 inline constexpr std::string_view kState = "state";          ///< reliable, keep last 1, transient
 inline constexpr std::string_view kCommand = "command";      ///< reliable, deep, transient local
 inline constexpr std::string_view kTelemetry = "telemetry";  ///< reliable, deep, volatile
-/// reliable, keep last 64, volatile: wheel_cmd and encoders in lockstep mode (docs/COMPONENTS.md)
+/// reliable, keep all, transient local: every per-period topic in lockstep mode
+/// (docs/COMPONENTS.md)
 inline constexpr std::string_view kLockstep = "lockstep";
+/// Readers of the live tools (wmr topic echo/hz): best effort, volatile, no deadline, lease
+/// infinite: matches every writer, never slows one down.
+inline constexpr std::string_view kMonitor = "monitor";
+/// reliable, keep last 1, transient local, lease infinite: matches every reliable
+/// transient-local writer and gets its newest sample at once.
+inline constexpr std::string_view kMonitorLatched = "monitor_latched";
 }  // namespace qos
 
 /// Topic suffixes.

@@ -19,6 +19,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/run/CMakeLists.txt)
 endif()
 add_subdirectory(recording)
 add_subdirectory(estop)
+add_subdirectory(topic)
 
 # A recording read back with libs/telemetry's typed reader (checks the plotter's test fixture).
 if(TARGET wmr_telemetry)

@@ -1,13 +1,14 @@
 # Multi-process system tests (label "system"): the six processes of components/ launched by
 # wmr-run (tools/run) and wmr-launch (tools/launch), checked against the in-process simulator.
 # Scripts in system/; each test has its own DDS domain id: wmr-run picks a free one in 150..199,
-# wmr-bench-realtime in 140..149; fixed ones are 200..231 (218-223: security; 224-228: serial_realtime;
+# wmr-bench-realtime in 140..149; fixed ones are 200..231 (201-205: topic and doctor; 218-223: security;
+# 224-228: serial_realtime;
 # components/lockstep_check has 120..129,
 # components/robot 130..139 (130 refusals, 131 swap, 132 the bench_realtime smoke of tools/bench,
 # 133 free for hand runs), libs/bus 1..109); each test removes the Fast DDS
 # /dev/shm files its processes would leave (failing if there were any).
 set(WMR_SYSTEM_TARGETS wmr-sim wmr-run wmr-launch wmr-robot wmr-odometry wmr-planner wmr-controller
-                       wmr-supervisor wmr-recorder wmr-recording wmr-replay wmr-board)
+                       wmr-supervisor wmr-recorder wmr-recording wmr-replay wmr-board wmr-topic)
 # A missing target is an error, not a quiet "no system tests": otherwise every system test could
 # vanish while the suite stays green.
 foreach(t IN LISTS WMR_SYSTEM_TARGETS)
@@ -213,3 +214,16 @@ foreach(c IN ITEMS files:218 lockstep_fastdds:219 lockstep_cyclonedds:220 mixed:
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(system.security.${case} PROPERTIES LABELS "system;security" TIMEOUT 180)
 endforeach()
+
+# wmr topic list/echo/hz against a real-time robot, odometry and controller (domains 201-203):
+# each backend, and the tool on the other vendor than the processes.
+foreach(c IN ITEMS "fastdds;201;fastdds" "cyclonedds;202;cyclonedds" "mixed;203;fastdds;cyclonedds")
+  list(GET c 0 name)
+  list(SUBLIST c 1 -1 args)
+  add_test(NAME system.topic.${name} COMMAND ${WMR_SYS}/topic.sh ${WMR_BIN} ${args})
+  set_tests_properties(system.topic.${name} PROPERTIES LABELS "system" TIMEOUT 180)
+endforeach()
+# wmr doctor: a crafted /dev/shm leftover reported and removed alone by --fix, a domain in use
+# (205), a broken loopback profile (domains 204, 205).
+add_test(NAME system.doctor COMMAND ${WMR_SYS}/doctor.sh ${WMR_BIN} 204 205)
+set_tests_properties(system.doctor PROPERTIES LABELS "system" TIMEOUT 180)

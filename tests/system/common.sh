@@ -3,18 +3,16 @@
 # zombies (segments whose "<name>_el" lock nobody holds, the rule of `fastdds shm clean`) that
 # appeared since, and fails if there were any: the processes it started must shut down cleanly.
 
-shm_snapshot() { ls /dev/shm 2>/dev/null | grep -E '^(fastrtps_|fast_datasharing_|sem\.fastrtps_)' | sort; }
+# shellcheck source=../../tools/doctor/shm.sh
+source "$(dirname "${BASH_SOURCE[0]}")/../../tools/doctor/shm.sh"
+shm_snapshot() { fastdds_shm_files /dev/shm; }
 
 SHM_BEFORE="$(shm_snapshot)"
 
 # Segments new since the snapshot whose lock nobody holds.
 shm_zombies() {
-  local f
-  for f in $(comm -13 <(echo "$SHM_BEFORE") <(shm_snapshot)); do
-    [[ "$f" == *_el || "$f" == sem.* ]] && continue
-    [[ -e "/dev/shm/${f}_el" ]] || continue
-    flock -n -x "/dev/shm/${f}_el" true 2>/dev/null && echo "$f"
-  done
+  # shellcheck disable=SC2046
+  fastdds_shm_unheld /dev/shm $(comm -13 <(echo "$SHM_BEFORE") <(shm_snapshot))
 }
 
 shm_check() {
@@ -26,7 +24,7 @@ shm_check() {
   sleep 0.5
   for f in $(comm -12 <(echo "$first" | sort) <(shm_zombies | sort)); do
     echo "leftover in /dev/shm: $f (removed)" >&2
-    rm -f "/dev/shm/$f" "/dev/shm/${f}_el" "/dev/shm/sem.${f}_mutex"
+    fastdds_shm_remove /dev/shm "$f"
     zombies=$((zombies + 1))
   done
   return $zombies

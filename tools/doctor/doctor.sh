@@ -54,11 +54,16 @@ if [[ ! -f "$BUILD/build.ninja" ]]; then
 elif [[ ${#absent[@]} -gt 0 ]]; then
   fail build "not built: ${absent[*]}" "tools/wmr build"
 else
-  stale="$(ninja -C "$BUILD" -n 2>/dev/null | grep -c '^\[')"
-  if [[ "$stale" == 0 ]]; then
-    ok build "$BUILD is up to date"
+  # Sources newer than the oldest of these binaries (`ninja -n` cannot tell: the globs' check
+  # makes it re-run CMake, dry or not).
+  oldest="$(ls -tr "${tools[@]/#/$BIN/}" | head -n 1)"
+  newer="$(find "$ROOT/libs" "$ROOT/components" "$ROOT/tools" "$ROOT/idl" -newer "$oldest" \
+    \( -name '*.cpp' -o -name '*.hpp' -o -name '*.idl' -o -name CMakeLists.txt \) -print 2>/dev/null |
+    wc -l)"
+  if [[ "$newer" == 0 ]]; then
+    ok build "$BUILD: every process and tool built, no source newer"
   else
-    warn build "$BUILD: $stale build steps out of date (the sources changed)" "tools/wmr build"
+    warn build "$BUILD: $newer source file(s) newer than $(basename "$oldest")" "tools/wmr build"
   fi
 fi
 

@@ -10,8 +10,8 @@ using K = bus::DiscoveredEndpoint::Kind;
 
 bus::DiscoveredEndpoint writer(std::string topic, std::string type, std::string who,
                                std::string rel = "reliable", std::string dur = "volatile") {
-  return {std::move(topic), std::move(type), K::kWriter, std::move(who), std::move(rel),
-          std::move(dur)};
+  return {std::move(topic), std::move(type), K::kWriter,
+          std::move(who),   std::move(rel),  std::move(dur)};
 }
 
 TEST(TopicArg, NamesTheBadPartAndListsTheTopics) {

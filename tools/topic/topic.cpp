@@ -136,8 +136,9 @@ RateStats::Report RateStats::total() const {
 
 std::string format_report(const RateStats::Report& r) {
   char buf[160];
-  std::snprintf(buf, sizeof buf, "average rate: %.3f\n\tmin: %.3fs max: %.3fs std dev: %.5fs window: %zu",
-                r.rate_hz, r.min_s, r.max_s, r.std_dev_s, r.intervals + 1);
+  std::snprintf(buf, sizeof buf,
+                "average rate: %.3f\n\tmin: %.3fs max: %.3fs std dev: %.5fs window: %zu", r.rate_hz,
+                r.min_s, r.max_s, r.std_dev_s, r.intervals + 1);
   return buf;
 }
 

@@ -22,9 +22,9 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
-#include <cstdlib>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -55,8 +55,8 @@ struct Options {
 };
 
 SteadyClock::time_point after(double s) {
-  return SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
-                                  std::chrono::duration<double>(s));
+  return SteadyClock::now() +
+         std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(s));
 }
 
 std::vector<bus::DiscoveredEndpoint> writers_of(const bus::Participant& p,
@@ -109,8 +109,7 @@ int list(Context& ctx, const Options& o, const std::string& robot) {
   for (const auto& t : topics) {
     std::string types;
     for (const auto& ty : t.types) types += (types.empty() ? "" : " | ") + ty;
-    std::printf("%s  %s%s%s\n", t.name.c_str(), types.c_str(),
-                t.known ? "" : "  (not a wmr topic)",
+    std::printf("%s  %s%s%s\n", t.name.c_str(), types.c_str(), t.known ? "" : "  (not a wmr topic)",
                 t.types.size() > 1 ? "  (a type clash: never matched)" : "");
     std::printf("    writers %zu: %s\n", t.writers.size(), names(t.writers).c_str());
     std::printf("    readers %zu: %s\n", t.readers.size(), names(t.readers).c_str());
@@ -224,9 +223,10 @@ int hz(Context& ctx, const Options& o, const topic::TopicArg& t) {
   if (o.json) {
     std::cout << nlohmann::json{{"topic", name}, {"summary", to_json(r)}}.dump() << std::endl;
   } else {
-    std::printf("summary of %s: %zu samples, average rate %.3f Hz, min %.3fs max %.3fs std dev "
-                "%.5fs over %zu intervals\n",
-                name.c_str(), r.samples, r.rate_hz, r.min_s, r.max_s, r.std_dev_s, r.intervals);
+    std::printf(
+        "summary of %s: %zu samples, average rate %.3f Hz, min %.3fs max %.3fs std dev "
+        "%.5fs over %zu intervals\n",
+        name.c_str(), r.samples, r.rate_hz, r.min_s, r.max_s, r.std_dev_s, r.intervals);
   }
   return 0;
 }

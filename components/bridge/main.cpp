@@ -4,7 +4,7 @@
 //              [--max-queue-mb M] [--report FILE.json] [common options]
 //
 // Subscribes every topic of kTopicTable for each --robot (or those --topics name) as a watcher
-// (component::observer_qos: it never holds a writer back, in either mode) and serves them with
+// (bus::monitor_profile: it never holds a writer back, in either mode) and serves them with
 // the Foxglove WebSocket protocol (foxglove.websocket.v1) on ws://A:P (default 127.0.0.1:8765,
 // loopback): one channel per robot topic, named like the DDS topic ("mario/pose"), schema the
 // topic type's IDL (`omgidl`), messages the CDR bytes DDS sends (`cdr`), timestamped with the
@@ -112,7 +112,7 @@ int serve(wmr::component::Context& ctx, const Options& o) {
   std::vector<std::unique_ptr<Feed>> feeds;
   for (std::size_t i = 0; i < wanted.size(); ++i) {
     const Wanted& w = wanted[i];
-    const auto qos = wmr::component::observer_qos(*w.info, ctx.options.mode);
+    const auto qos = bus::monitor_profile(*w.info);
     const auto id = static_cast<std::uint32_t>(i + 1);
     feeds.push_back(bus::dispatch(w.info->kind, [&]<class T>() -> std::unique_ptr<Feed> {
       return std::make_unique<TypedFeed<T>>(*ctx.participant, channels[i].topic, qos, server, id);

@@ -144,15 +144,18 @@ std::unique_ptr<TopicRecorder> make_recorder(bus::Participant& p, telemetry::Rec
   });
 }
 
-/// The reader QoS that matches a topic's writers and loses nothing: in lockstep the per-period
-/// topics' own (reliable keep-all `lockstep`), else what every watcher uses
-/// (component::observer_qos: `command` for the topics that are not per period, also robot_status's
-/// keep-last-1 `state` writers, which differ from it in depth only).
+/// The reader QoS that matches a topic's writers and loses nothing. The topics that are not per
+/// period (task, task_status, robot_status, emergency_stop), in both modes: `command` (reliable,
+/// keep last 64, transient local: a late recorder still gets the tasks and the newest robot
+/// status; it matches robot_status's keep-last-1 `state` writers, which differ from it in depth
+/// only). The per-period topics: in lockstep the topic's own (reliable keep-all `lockstep`); in
+/// real time `command` for clock, the best-effort `radio` for wheel_cmd and encoders, and
+/// `telemetry` (reliable, deep) for the rest, also for the keep-last-1 `state` topics.
 std::string_view reader_qos(const bus::TopicInfo& info, const wmr::component::Context& ctx) {
-  if (info.per_period && ctx.options.mode == wmr::component::Mode::kLockstep) {
-    return ctx.qos(info.suffix);
-  }
-  return wmr::component::observer_qos(info, ctx.options.mode);
+  if (!info.per_period) return bus::qos::kCommand;
+  if (ctx.options.mode == wmr::component::Mode::kLockstep) return ctx.qos(info.suffix);
+  if (info.profile == bus::qos::kCommand || info.profile == bus::qos::kRadio) return info.profile;
+  return bus::qos::kTelemetry;
 }
 
 std::string git_revision() {

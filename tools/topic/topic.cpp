@@ -72,11 +72,7 @@ std::vector<TopicSummary> summarize(const std::vector<bus::DiscoveredEndpoint>& 
 
 std::string_view echo_profile(const std::vector<bus::DiscoveredEndpoint>& writers,
                               const bus::TopicInfo& info) {
-  if (writers.empty()) {
-    return info.profile == bus::qos::kState || info.profile == bus::qos::kCommand
-               ? bus::qos::kMonitorLatched
-               : bus::qos::kMonitor;
-  }
+  if (writers.empty()) return bus::monitor_profile(info);
   const bool all_latched =
       std::all_of(writers.begin(), writers.end(), [](const bus::DiscoveredEndpoint& w) {
         return w.reliability == "reliable" && w.durability != "volatile" && !w.durability.empty();

@@ -88,15 +88,6 @@ void check_log_level(std::string_view level) {
   throw std::invalid_argument("log level '" + std::string(level) + "': expected one of " + list);
 }
 
-std::string_view observer_qos(const bus::TopicInfo& info, Mode mode) {
-  if (!info.per_period) return bus::qos::kCommand;
-  if (mode == Mode::kRealtime &&
-      (info.profile == bus::qos::kCommand || info.profile == bus::qos::kRadio)) {
-    return info.profile;
-  }
-  return bus::qos::kTelemetry;
-}
-
 bool topic_chosen(const std::vector<std::string>& patterns, const std::string& robot,
                   std::string_view suffix) {
   if (patterns.empty()) return true;

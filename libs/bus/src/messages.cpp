@@ -4,6 +4,11 @@
 
 namespace wmr::bus {
 
+std::string_view monitor_profile(const TopicInfo& info) noexcept {
+  return info.profile == qos::kState || info.profile == qos::kCommand ? qos::kMonitorLatched
+                                                                      : qos::kMonitor;
+}
+
 bool is_valid_robot_name(std::string_view robot) noexcept {
   if (robot.empty() || robot.size() > kRobotNameMax) return false;
   const auto is_alpha = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); };

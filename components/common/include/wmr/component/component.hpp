@@ -38,15 +38,6 @@ namespace wmr::component {
 enum class Mode { kLockstep, kRealtime };
 std::string_view to_string(Mode m);
 
-/// The reader QoS profile of a process that only watches a topic (the recorder in real time,
-/// wmr-bridge, `wmr topic echo`): it matches the topic's writers in either mode. The topics that
-/// are not per period (task, task_status, robot_status, emergency_stop): `command` (reliable, keep
-/// last 64, transient local: a late watcher still gets the tasks and the newest status). The
-/// per-period ones: in real time `radio` (best effort) for wheel_cmd and encoders, `command` for
-/// clock, `telemetry` (reliable, deep, volatile) for the rest; in lockstep `telemetry` for all
-/// (it matches the keep-all `lockstep` writers without the recorder's every-sample guarantee).
-std::string_view observer_qos(const bus::TopicInfo& info, Mode mode);
-
 /// Whether topic `robot/suffix` is chosen by `patterns` (--topics of the recorder and the bridge:
 /// a suffix such as `pose`, `robot/suffix`, or a glob such as `control_*`; empty: all).
 bool topic_chosen(const std::vector<std::string>& patterns, const std::string& robot,

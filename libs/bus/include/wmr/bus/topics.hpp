@@ -21,8 +21,8 @@ inline constexpr std::string_view kTelemetry = "telemetry";  ///< reliable, deep
 /// reliable, keep all, transient local: every per-period topic in lockstep mode
 /// (docs/COMPONENTS.md)
 inline constexpr std::string_view kLockstep = "lockstep";
-/// Readers of the live tools (wmr topic echo/hz): best effort, volatile, no deadline, lease
-/// infinite: matches every writer, never slows one down.
+/// Readers of the live tools (wmr topic echo/hz, wmr-bridge): best effort, volatile, no deadline,
+/// lease infinite: matches every writer, never slows one down.
 inline constexpr std::string_view kMonitor = "monitor";
 /// reliable, keep last 1, transient local, lease infinite: matches every reliable
 /// transient-local writer and gets its newest sample at once.
@@ -103,6 +103,12 @@ constexpr const TopicInfo* find_topic(std::string_view suffix) {
     if (t.suffix == suffix) return &t;
   return nullptr;
 }
+
+/// The reader profile of a live tool that only watches `info`'s topic (wmr-bridge; `wmr topic
+/// echo` before it has seen a writer): `monitor_latched` where the table's writers keep their
+/// newest value for late joiners (`state`, `command`), else `monitor`. Either matches the
+/// topic's writers in both modes and never slows one down.
+std::string_view monitor_profile(const TopicInfo& info) noexcept;
 
 /// True for 1..kRobotNameMax characters of [A-Za-z0-9_], starting with a letter.
 bool is_valid_robot_name(std::string_view robot) noexcept;

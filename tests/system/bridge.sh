@@ -15,7 +15,7 @@ JS="$(cd "$(dirname "$0")/../../tools/js" && pwd)"
 command -v node > /dev/null || { echo "SKIP: node is missing (tools/wmr setup)"; exit 77; }
 [[ -d "$JS/node_modules/@foxglove/ws-protocol" ]] || { echo "SKIP: $JS/node_modules missing: run tools/wmr setup (npm ci)"; exit 77; }
 WORK="$(mktemp -d /tmp/wmr-bridge-XXXXXX)"
-source "$(dirname "$0")/processes.sh"
+source "$(dirname "$0")/processes.sh" || exit 1
 
 start bridge "$BIN/wmr-bridge" --mode realtime --domain "$DOMAIN" --backend "$BACKEND" --port 0 \
   --report "$WORK/bridge.json"

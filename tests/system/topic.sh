@@ -12,7 +12,7 @@ set -uo pipefail
 source "$(dirname "$0")/common.sh"
 BIN="$1" DOMAIN="$2" BACKEND="$3" TOOL_BACKEND="${4:-$3}"
 WORK="$(mktemp -d /tmp/wmr-topic-XXXXXX)"
-source "$(dirname "$0")/../../components/robot/test/processes.sh"
+source "$(dirname "$0")/processes.sh" || exit 1
 c=(--mode realtime --profile ideal --domain "$DOMAIN" --backend "$BACKEND" --log-level warn)
 t=(--domain "$DOMAIN" --backend "$TOOL_BACKEND" --log-level warn)
 

@@ -77,10 +77,29 @@ if [[ ${#first[@]} -gt 0 ]]; then
   sleep 0.5
   mapfile -t leftovers < <(fastdds_shm_unheld "$SHM_DIR" "${first[@]}")
 fi
-datasharing=0
-for f in "${files[@]}"; do [[ "$f" == fast_datasharing_* ]] && datasharing=$((datasharing + 1)); done
+datasharing=0 lockless=() orphans=()
+for f in "${files[@]}"; do
+  [[ "$f" == fast_datasharing_* ]] && datasharing=$((datasharing + 1))
+  # A lock whose segment is gone, free: nothing to protect (removed with --fix).
+  if [[ "$f" == *_el && ! -e "$SHM_DIR/${f%_el}" ]] && flock -n -x "$SHM_DIR/$f" true 2>/dev/null; then
+    orphans+=("$f")
+  fi
+  # A segment without its lock: nothing tells whether it is in use (reported, never removed).
+  [[ "$f" != *_el && "$f" != sem.* && "$f" != fast_datasharing_* && ! -e "$SHM_DIR/${f}_el" ]] && lockless+=("$f")
+done
+if [[ ${#orphans[@]} -gt 0 && $FIX == 1 ]]; then
+  for f in "${orphans[@]}"; do rm -f "$SHM_DIR/$f"; done
+  ok shm "removed ${#orphans[@]} free lock file(s) whose segment was gone: ${orphans[*]}"
+elif [[ ${#orphans[@]} -gt 0 ]]; then
+  warn shm "${#orphans[@]} free lock file(s) whose segment is gone: ${orphans[*]}" \
+    "tools/wmr doctor --fix   (removes only these)"
+fi
+if [[ ${#lockless[@]} -gt 0 ]]; then
+  warn shm "${#lockless[@]} Fast DDS segment(s) without their _el lock (a killed process's?): ${lockless[*]}; nothing tells whether one is in use: not removed" \
+    "with no DDS process running: fastdds shm clean, or rm them with their sem.*_mutex files"
+fi
 if [[ ${#leftovers[@]} -eq 0 ]]; then
-  ok shm "no Fast DDS leftovers in $SHM_DIR (${#files[@]} files, all held)"
+  ok shm "no Fast DDS segment in $SHM_DIR whose lock is free (${#files[@]} Fast DDS files)"
 elif [[ $FIX == 1 ]]; then
   for f in "${leftovers[@]}"; do fastdds_shm_remove "$SHM_DIR" "$f"; done
   ok shm "removed ${#leftovers[@]} Fast DDS leftover(s) nobody held: ${leftovers[*]}"

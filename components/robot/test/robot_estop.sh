@@ -17,7 +17,7 @@ set -uo pipefail
 source "$(dirname "$0")/../../../tests/system/common.sh"
 BIN="$1" DOMAIN="$2" TASK="$3"
 WORK="$(mktemp -d /tmp/wmr-estop-XXXXXX)"
-source "$(dirname "$0")/../../../tests/system/processes.sh"
+source "$(dirname "$0")/../../../tests/system/processes.sh" || exit 1
 c=(--mode realtime --profile ideal --domain "$DOMAIN")
 wait_log() {  # wait_log NAME TEXT SECONDS: until NAME's log has TEXT
   for _ in $(seq $(($3 * 20))); do

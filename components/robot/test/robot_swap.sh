@@ -12,7 +12,7 @@ source "$(dirname "$0")/../../../tests/system/common.sh"
 BIN="$1" DOMAIN="$2" TASK="$3"
 WORK="$(mktemp -d /tmp/wmr-swap-XXXXXX)"
 LOG_TAIL=8
-source "$(dirname "$0")/../../../tests/system/processes.sh"
+source "$(dirname "$0")/../../../tests/system/processes.sh" || exit 1
 c=(--mode realtime --profile ideal --domain "$DOMAIN")
 
 start controller "$BIN/wmr-controller" "${c[@]}" --robot mario --robot luigi --initial-pose-from "$TASK"

@@ -33,12 +33,6 @@ constexpr const char* kSubprotocol = "foxglove.websocket.v1";
 constexpr std::size_t kLatencyKept = 200000;
 constexpr std::uint8_t kMessageData = 0x01;
 
-std::int64_t realtime_ns() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
-
 void keep(std::vector<double>& v, std::uint64_t n, double x) {
   if (v.size() < kLatencyKept) {
     v.push_back(x);
@@ -58,6 +52,12 @@ struct Frame {
 };
 
 }  // namespace
+
+std::int64_t realtime_ns() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
 
 class Session;
 

@@ -45,6 +45,9 @@ struct ServerStats {
   std::vector<double> source_to_frame_us, bridge_to_frame_us;  ///< the last ≤ 200 000
 };
 
+/// CLOCK_REALTIME in ns: the clock of DDS source timestamps and of the latencies above.
+std::int64_t realtime_ns();
+
 class FoxgloveServer {
  public:
   /// Binds and starts serving. @throws std::runtime_error naming the address and port (in use,

@@ -15,7 +15,6 @@
 // the frame written (median, p99); --report writes them as JSON.
 
 #include <spdlog/spdlog.h>
-#include <time.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -46,12 +45,6 @@ struct Options {
   std::string report;
 };
 
-std::int64_t realtime_ns() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
-
 /// A reader whose samples go to the server as CDR, while some client wants them.
 struct Feed {
   virtual ~Feed() = default;
@@ -64,7 +57,7 @@ struct TypedFeed final : Feed {
       : reader(p, topic, qos) {
     reader.on_data([&server, channel](const T& m, const bus::SampleInfo& info) {
       if (!server.wanted(channel)) return;
-      const std::int64_t taken = realtime_ns();
+      const std::int64_t taken = bridge::realtime_ns();
       server.publish(
           channel, static_cast<std::uint64_t>(std::max<std::int64_t>(info.source_timestamp_ns, 0)),
           taken, bus::to_cdr(m));

@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -156,6 +157,12 @@ int serve(wmr::component::Context& ctx, const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Under DDS Security it authenticates as a `monitor` (subscribes only): the identity named
+  // by --identity or $WMR_IDENTITY, else the launcher's component name (`wmr security init
+  // --deployment` makes a monitor identity for a wmr-bridge component), else `monitor`.
+  if (std::getenv("WMR_COMPONENT") == nullptr) {
+    ::setenv("WMR_IDENTITY", std::string(bus::kinds::kMonitor).c_str(), 0);
+  }
   Options o;
   return wmr::component::run_main(
       "bridge", argc, argv,

@@ -109,6 +109,7 @@ std::vector<Identity> identities_of(const launch::Deployment* deployment) {
     if (!c.participant) continue;
     std::string kind = fs::path(c.executable).filename().string();
     if (kind.rfind("wmr-", 0) == 0) kind.erase(0, 4);
+    if (kind == "bridge") kind = bus::kinds::kMonitor;  // it only watches, as the live tools
     if (std::find(kKinds.begin(), kKinds.end(), kind) == kKinds.end()) {
       throw std::invalid_argument("deployment '" + deployment->name + "', component '" + c.name +
                                   "': executable '" + c.executable +

@@ -100,13 +100,15 @@ TEST(SecurityIdentities, OnePerComponentOfTheDeploymentPlusTheTools) {
       "name: two\ncomponents:\n"
       "  - {name: robot_a, executable: wmr-robot}\n"
       "  - {name: ctl, executable: wmr-controller}\n"
-      "  - {name: board, executable: wmr-board, participant: false}\n",
+      "  - {name: board, executable: wmr-board, participant: false}\n"
+      "  - {name: fox, executable: wmr-bridge}\n",
       "two.yaml");
   const auto ids = wmr::security::identities_of(&d);
   std::vector<std::string> names;
   for (const auto& i : ids) names.push_back(i.name + ":" + i.kind);
-  EXPECT_EQ(names, (std::vector<std::string>{"robot_a:robot", "ctl:controller", "replay:replay",
-                                             "estop:estop", "monitor:monitor"}));
+  // wmr-bridge only watches: a `monitor` identity.
+  EXPECT_EQ(names, (std::vector<std::string>{"robot_a:robot", "ctl:controller", "fox:monitor",
+                                             "replay:replay", "estop:estop", "monitor:monitor"}));
 }
 
 TEST(SecurityIdentities, AComponentOfNoKnownKindIsRefused) {

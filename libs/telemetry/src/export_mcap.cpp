@@ -1,6 +1,5 @@
 // A recording as MCAP (reader.hpp, export_mcap): the CDR bytes DDS sends, the IDL as schema.
 #include <algorithm>
-#include <tuple>
 
 #include "wmr/bus/cdr.hpp"
 #include "wmr/bus/schema.hpp"
@@ -19,27 +18,36 @@ struct Pending {
   std::vector<std::uint8_t> data;
 };
 
-/// Calls f.template operator()<T>() for the message type named `type` ("wmr::msg::Pose").
-template <class F>
-void with_type(const std::string& type, const std::string& table, F&& f) {
-  bool found = false;
-  std::apply(
-      [&](auto... m) {
-        (
-            [&] {
-              using T = decltype(m);
-              if (!found && T::kTypeName == type) {
-                found = true;
-                f.template operator()<T>();
-              }
-            }(),
-            ...);
-      },
-      bus::AllMessages{});
-  if (!found) {
-    throw RecordingError(table + ": type '" + type + "' is not a message type of this wmr");
+/// The kind of the message type named `type` ("wmr::msg::Pose").
+/// @throws RecordingError naming the table when it is none of this wmr's.
+bus::MessageKind kind_of(const std::string& type, const std::string& table) {
+  for (unsigned k = 0; k < 256; ++k) {
+    const auto kind = static_cast<bus::MessageKind>(k);
+    const std::string_view name = bus::type_name(kind);
+    if (name == "?") break;
+    if (name == type) return kind;
   }
+  throw RecordingError(table + ": type '" + type + "' is not a message type of this wmr");
 }
+
+/// Reads one topic's samples as CDR messages on `channel` (bus::dispatch calls it with the
+/// topic's type; a functor, not a templated lambda: clang 14 crashes on those here).
+struct ReadAsCdr {
+  const Recording& rec;
+  const TopicSummary& topic;
+  std::uint16_t channel;
+  std::vector<Pending>& out;
+
+  template <class T>
+  void operator()() const {
+    for (const auto& st : rec.read<T>(topic.robot, topic.topic)) {
+      std::uint32_t sequence = 0;
+      if constexpr (requires { st.msg.seq; }) sequence = st.msg.seq;
+      out.push_back({static_cast<std::uint64_t>(std::max<std::int64_t>(st.recv_ns, 0)), channel,
+                     sequence, bus::to_cdr(st.msg)});
+    }
+  }
+};
 
 }  // namespace
 
@@ -54,16 +62,10 @@ McapExport export_mcap(const Recording& rec, const std::filesystem::path& out,
   };
   std::vector<ChannelSpec> specs;
   for (const TopicSummary* s : chosen) {
-    with_type(s->type, s->table, [&]<class T>() {
-      const auto channel = static_cast<std::uint16_t>(specs.size());
-      specs.push_back({s->table, s->type, s->qos, T::kKind});
-      for (const auto& st : rec.read<T>(s->robot, s->topic)) {
-        std::uint32_t sequence = 0;
-        if constexpr (requires { st.msg.seq; }) sequence = st.msg.seq;
-        pending.push_back({static_cast<std::uint64_t>(std::max<std::int64_t>(st.recv_ns, 0)),
-                           channel, sequence, bus::to_cdr(st.msg)});
-      }
-    });
+    const bus::MessageKind kind = kind_of(s->type, s->table);
+    const auto channel = static_cast<std::uint16_t>(specs.size());
+    specs.push_back({s->table, s->type, s->qos, kind});
+    bus::dispatch(kind, ReadAsCdr{rec, *s, channel, pending});
   }
   std::stable_sort(pending.begin(), pending.end(),
                    [](const Pending& a, const Pending& b) { return a.log_time < b.log_time; });

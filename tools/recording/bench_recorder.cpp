@@ -157,6 +157,22 @@ struct RobotWriters {
   bus::Writer<bus::Clock> clock;
 };
 
+/// Waits until every writer of every robot has a reader (false after `timeout`), then half a
+/// second more: the reader's side of discovery.
+bool matched_within(const std::vector<std::unique_ptr<RobotWriters>>& writers,
+                    std::chrono::seconds timeout) {
+  const auto deadline = SteadyClock::now() + timeout;
+  for (;;) {
+    bool all = true;
+    for (const auto& w : writers) all = all && w->matched(1);
+    if (all) break;
+    if (SteadyClock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  return true;
+}
+
 /// Publishes `periods` periods of every robot at `rate`; returns when it started.
 SteadyClock::time_point publish_periods(std::vector<std::unique_ptr<RobotWriters>>& writers,
                                         double rate, std::uint32_t periods) {
@@ -177,18 +193,10 @@ int publish_only(wmr::component::Context& ctx, const Options& o) {
   std::vector<std::unique_ptr<RobotWriters>> writers;
   for (int r = 0; r < o.robots; ++r)
     writers.push_back(std::make_unique<RobotWriters>(*ctx.participant, "r" + std::to_string(r)));
-  const auto deadline = SteadyClock::now() + std::chrono::seconds(15);
-  for (;;) {
-    bool all = true;
-    for (const auto& w : writers) all = all && w->matched(1);
-    if (all) break;
-    if (SteadyClock::now() > deadline) {
-      throw std::runtime_error("no reader for every topic of r0..r" + std::to_string(o.robots - 1) +
-                               " in 15 s (start the subscriber first, on the same domain)");
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if (!matched_within(writers, std::chrono::seconds(15))) {
+    throw std::runtime_error("no reader for every topic of r0..r" + std::to_string(o.robots - 1) +
+                             " in 15 s (start the subscriber first, on the same domain)");
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // its side of discovery
   const auto periods = static_cast<std::uint32_t>(o.rate * o.seconds);
   const auto t0 = publish_periods(writers, o.rate, periods);
   std::printf("published %llu samples (%d robots x %d topics x %u periods) in %.2f s\n",
@@ -232,19 +240,11 @@ Result measure(wmr::component::Context& ctx, int robots, double rate, double sec
   std::vector<std::unique_ptr<RobotWriters>> writers;
   for (int r = 0; r < robots; ++r)
     writers.push_back(std::make_unique<RobotWriters>(*ctx.participant, "r" + std::to_string(r)));
-  const auto match_deadline = SteadyClock::now() + std::chrono::seconds(15);
-  for (;;) {
-    bool all = true;
-    for (const auto& w : writers) all = all && w->matched(1);
-    if (all) break;
-    if (SteadyClock::now() > match_deadline) {
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, nullptr, 0);
-      throw std::runtime_error("the recorder did not match every writer in 15 s");
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if (!matched_within(writers, std::chrono::seconds(15))) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, nullptr, 0);
+    throw std::runtime_error("the recorder did not match every writer in 15 s");
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // its side of discovery
 
   Result res;
   res.robots = robots;

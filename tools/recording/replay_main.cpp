@@ -99,14 +99,6 @@ class TypedTrack final : public Track {
   bus::Writer<T> writer_;
 };
 
-bus::MessageKind kind_of(const telemetry::TopicSummary& s) {
-  for (std::uint32_t k = 0; k < std::tuple_size_v<bus::AllMessages>; ++k) {
-    const auto kind = static_cast<bus::MessageKind>(k);
-    if (bus::type_name(kind) == s.type) return kind;
-  }
-  throw telemetry::RecordingError(s.table + ": type " + s.type + " is not a wmr topic type");
-}
-
 bool chosen(const std::vector<std::string>& topics, const telemetry::TopicSummary& s) {
   return topics.empty() || std::find(topics.begin(), topics.end(), s.topic) != topics.end() ||
          std::find(topics.begin(), topics.end(), s.table) != topics.end();
@@ -156,7 +148,7 @@ int replay(wmr::component::Context& ctx, const Options& o) {
   std::vector<std::unique_ptr<Track>> tracks;
   for (const auto& s : rec.topics()) {
     if (!chosen(o.topics, s) || (is_command(s) && !o.with_commands)) continue;
-    tracks.push_back(bus::dispatch(kind_of(s), [&]<class T>() -> std::unique_ptr<Track> {
+    tracks.push_back(bus::dispatch(telemetry::kind_of(s), [&]<class T>() -> std::unique_ptr<Track> {
       return std::make_unique<TypedTrack<T>>(*ctx.participant, rec, s);
     }));
   }

@@ -18,18 +18,6 @@ struct Pending {
   std::vector<std::uint8_t> data;
 };
 
-/// The kind of the message type named `type` ("wmr::msg::Pose").
-/// @throws RecordingError naming the table when it is none of this wmr's.
-bus::MessageKind kind_of(const std::string& type, const std::string& table) {
-  for (unsigned k = 0; k < 256; ++k) {
-    const auto kind = static_cast<bus::MessageKind>(k);
-    const std::string_view name = bus::type_name(kind);
-    if (name == "?") break;
-    if (name == type) return kind;
-  }
-  throw RecordingError(table + ": type '" + type + "' is not a message type of this wmr");
-}
-
 /// Reads one topic's samples as CDR messages on `channel` (bus::dispatch calls it with the
 /// topic's type; a functor, not a templated lambda: clang 14 crashes on those here).
 struct ReadAsCdr {
@@ -56,35 +44,27 @@ McapExport export_mcap(const Recording& rec, const std::filesystem::path& out,
   const std::vector<const TopicSummary*> chosen = rec.select(tables);
   // Everything is read (and refused, if it must be) before the file is created.
   std::vector<Pending> pending;
-  struct ChannelSpec {
-    std::string topic, type, qos;
-    bus::MessageKind kind;
-  };
-  std::vector<ChannelSpec> specs;
-  for (const TopicSummary* s : chosen) {
-    const bus::MessageKind kind = kind_of(s->type, s->table);
-    const auto channel = static_cast<std::uint16_t>(specs.size());
-    specs.push_back({s->table, s->type, s->qos, kind});
-    bus::dispatch(kind, ReadAsCdr{rec, *s, channel, pending});
+  for (std::size_t i = 0; i < chosen.size(); ++i) {
+    bus::dispatch(kind_of(*chosen[i]),
+                  ReadAsCdr{rec, *chosen[i], static_cast<std::uint16_t>(i), pending});
   }
   std::stable_sort(pending.begin(), pending.end(),
                    [](const Pending& a, const Pending& b) { return a.log_time < b.log_time; });
 
   McapWriter w(out, McapOptions{}, overwrite);
-  std::map<bus::MessageKind, std::uint16_t> schema_ids;
-  for (const ChannelSpec& c : specs) {
-    auto it = schema_ids.find(c.kind);
+  std::map<bus::MessageKind, std::uint16_t> schema_ids;  // one schema per type
+  for (const TopicSummary* t : chosen) {                 // channel i is chosen[i]
+    const bus::MessageKind kind = kind_of(*t);
+    auto it = schema_ids.find(kind);
     if (it == schema_ids.end()) {
-      it =
-          schema_ids.emplace(c.kind, w.add_schema(c.type, "omgidl", bus::idl_schema(c.kind))).first;
+      it = schema_ids.emplace(kind, w.add_schema(t->type, "omgidl", bus::idl_schema(kind))).first;
     }
-    w.add_channel(it->second, c.topic, "cdr", {{"qos_profile", c.qos}});
+    w.add_channel(it->second, t->table, "cdr", {{"qos_profile", t->qos}});
   }
-  std::map<std::string, std::string> meta(rec.metadata().begin(), rec.metadata().end());
-  w.add_metadata("wmr-recording", meta);
+  w.add_metadata("wmr-recording", rec.metadata());
   for (const Pending& p : pending) w.write(p.channel, p.sequence, p.log_time, p.log_time, p.data);
   w.close();
-  return {w.messages(), w.bytes_written(), specs.size()};
+  return {w.messages(), w.bytes_written(), chosen.size()};
 }
 
 }  // namespace wmr::telemetry

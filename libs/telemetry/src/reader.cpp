@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <fstream>
+#include <tuple>
 
 #include "sqlite.hpp"
 #include "wmr/bus/topics.hpp"
@@ -233,6 +234,14 @@ std::vector<const TopicSummary*> Recording::select(const std::vector<std::string
     }
   }
   return chosen;
+}
+
+bus::MessageKind kind_of(const TopicSummary& topic) {
+  for (std::uint32_t k = 0; k < std::tuple_size_v<bus::AllMessages>; ++k) {
+    const auto kind = static_cast<bus::MessageKind>(k);
+    if (bus::type_name(kind) == topic.type) return kind;
+  }
+  throw RecordingError(topic.table + ": type '" + topic.type + "' is not a wmr topic type");
 }
 
 std::vector<fs::path> export_csv(const Recording& rec, const fs::path& dir,

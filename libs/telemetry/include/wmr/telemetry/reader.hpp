@@ -106,6 +106,10 @@ class Recording {
   std::vector<TopicSummary> topics_;
 };
 
+/// The message kind of a recorded topic (its `type`, e.g. "wmr::msg::Pose").
+/// @throws RecordingError naming the table when the type is none of this wmr's.
+bus::MessageKind kind_of(const TopicSummary& topic);
+
 /// Writes one CSV file per table into `dir/<robot>/<topic>.csv` (header `recv_ns` + the fields;
 /// numbers in the shortest exact form) and `dir/metadata.csv`. `tables` empty: all of them.
 /// Returns the files written. @throws RecordingError for an unknown table.

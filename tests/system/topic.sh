@@ -88,8 +88,9 @@ timeout 20 "$BIN/wmr-topic" echo mario/encoders --count 2 --timeout-s 10 "${t[@]
 [[ "$(grep -c '^---$' "$WORK/enc.txt")" == 2 ]] || { cat "$WORK/enc.txt"; die "echo --count 2: not two samples"; }
 grep -q '^{robot: "mario", seq: ' "$WORK/enc.txt" || { cat "$WORK/enc.txt"; die "echo: not the describe form"; }
 
-# hz: the robot's 20 Hz.
-timeout 20 "$BIN/wmr-topic" hz mario/encoders --duration 4 --json "${t[@]}" > "$WORK/hz.json" ||
+# hz: the robot's 20 Hz. 6 s: Fast DDS may take a few seconds to discover the robot (its
+# announcements are seconds apart), and at least 40 intervals must remain after that.
+timeout 25 "$BIN/wmr-topic" hz mario/encoders --duration 6 --json "${t[@]}" > "$WORK/hz.json" ||
   die "hz exited with $?"
 /usr/bin/python3 - "$WORK/hz.json" <<'PY' || die "hz: not 20 Hz"
 import json, sys

@@ -14,6 +14,16 @@
 // most 1 s), then commits, writes the end time and
 // prints the seq gaps per topic.
 //
+// It never aborts (docs/RELIABILITY.md): a commit that fails (disk full, a file-size limit, an
+// I/O error, the file locked by another process) is logged naming the file and tried again every
+// commit period, the samples held in memory meanwhile (at most 1,000,000, then dropped and
+// counted); a split target that exists ends the splitting, the recording goes on in the current
+// part. It goes on reading every topic, so that no writer waits for it (in lockstep the writers
+// are reliable keep-all and would). Exit code 1 when the recording is incomplete (a sample
+// dropped, or the last commit failed), after it closed the file with what was committed.
+// --durable: synchronous=FULL (a committed sample survives a power cut; its cost is in
+// docs/PERFORMANCE.md).
+//
 // Lockstep: the clock readers are created last, once every other reader has matched a writer
 // (or --match-timeout-s passed) and --settle-s more has passed (so that the writers have matched
 // the readers too), so that a robot waiting for its clock readers starts only when the recorder
@@ -31,6 +41,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -65,6 +76,7 @@ struct Options {
   double split_s = 0.0;
   double match_timeout_s = 10.0;
   double settle_s = 0.3;
+  bool durable = false;
 };
 
 /// The run's end as far as the recorder can tell (from the idle task of the supervisor).
@@ -251,6 +263,9 @@ int record(wmr::component::Context& ctx, const Options& o) {
   }
   wo.split_bytes = static_cast<std::uint64_t>(o.split_mb * 1024.0 * 1024.0);
   wo.split_s = o.split_s;
+  wo.durable = o.durable;
+  // A file-size limit (ulimit -f) makes a write fail like a full disk, instead of a kill.
+  ::signal(SIGXFSZ, SIG_IGN);
   telemetry::RecordingWriter out(recording_path(o), metadata(ctx, o), wo);
   const bool lockstep = ctx.options.mode == wmr::component::Mode::kLockstep;
   EndTracker end;
@@ -295,8 +310,25 @@ int record(wmr::component::Context& ctx, const Options& o) {
   add_topics(true);
   ctx.log->info("recording {} topics into {}", recs.size(), out.parts().front().string());
 
+  // The first error of an outage, then every 5 s while it lasts, and its end.
+  std::uint64_t errors_said = 0;
+  bool failing = false;
+  auto said_at = SteadyClock::now();
+  auto say_health = [&] {
+    const telemetry::WriterHealth h = out.health();
+    const bool again = h.errors > errors_said;
+    if (again && (!failing || SteadyClock::now() - said_at >= std::chrono::seconds(5))) {
+      ctx.log->error("recording: {}{}", h.error,
+                     h.dropped != 0 ? fmt::format("; {} samples dropped", h.dropped) : "");
+      errors_said = h.errors;
+      said_at = SteadyClock::now();
+    }
+    if (failing && !h.failing) ctx.log->warn("recording: commits succeed again, nothing held");
+    failing = h.failing;
+  };
   while (!wmr::component::stop_requested()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    say_health();
   }
   // Drain: the last samples of the run may still be on their way.
   const std::int64_t drain_start = steady_ns();
@@ -314,17 +346,36 @@ int record(wmr::component::Context& ctx, const Options& o) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   for (auto& r : recs) r->close_reader();
-  out.close();
+  say_health();
+  int rc = 0;
+  try {
+    out.close();
+  } catch (const telemetry::RecordingError& e) {
+    ctx.log->error("recording incomplete: {}", e.what());
+    rc = 1;
+  }
+  if (const auto h = out.health(); h.dropped != 0) {
+    ctx.log->error("recording incomplete: {} samples dropped while the disk failed ({})", h.dropped,
+                   h.error);
+    rc = 1;
+  }
   std::uint64_t total = 0;
+  std::uint64_t committed = 0;
   std::ostringstream gaps;
   for (const auto& r : recs) {
     const auto c = out.counters(r->id);
     total += c.samples;
+    committed += c.committed;
     gaps << " " << r->name << "=" << c.samples << "/" << c.seq_gaps;
   }
-  ctx.log->info("{} samples recorded in {} (topic=samples/seq gaps):{}", total,
-                out.parts().front().string(), gaps.str());
-  return 0;
+  if (committed == total) {
+    ctx.log->info("{} samples recorded in {} (topic=samples/seq gaps):{}", total,
+                  out.parts().front().string(), gaps.str());
+  } else {
+    ctx.log->error("{} of {} samples received are in {} (topic=received/seq gaps):{}", committed,
+                   total, out.parts().front().string(), gaps.str());
+  }
+  return rc;
 }
 
 }  // namespace
@@ -350,6 +401,8 @@ int main(int argc, char** argv) {
         app.add_option("--task-file", o.task_file,
                        "the task file of the run (its text and laws go into the metadata)");
         app.add_option("--deployment", o.deployment, "the deployment file (for the metadata)");
+        app.add_flag("--durable", o.durable,
+                     "synchronous=FULL: a committed sample survives a power cut (slower commits)");
         app.add_option("--settle-s", o.settle_s,
                        "lockstep: then wait this long before the clock reader (discovery)")
             ->capture_default_str()

@@ -32,6 +32,18 @@ shm_check() {
 
 fail() { echo "FAIL: $*" >&2; shm_check || true; exit 1; }
 
+# own_dev_shm "$@" (first thing in a test that SIGKILLs Fast DDS processes): runs the script again
+# in a mount namespace of its own with a private, empty /dev/shm, so that the segments its killed
+# processes leave cannot reach the checks of the tests running beside it (and it checks its own).
+# Needs root: else exit 77 (ctest: skipped, with the reason).
+own_dev_shm() {
+  [[ -n "${WMR_OWN_DEV_SHM:-}" ]] && return 0
+  [[ "$(id -u)" == 0 ]] || { echo "SKIP: a /dev/shm of its own needs root"; exit 77; }
+  WMR_OWN_DEV_SHM=1 exec unshare -m bash -c \
+    'mount -t tmpfs -o size=512m,mode=1777 wmrshm /dev/shm || exit 77; exec bash "$0" "$@"' \
+    "$0" "$@"
+}
+
 # Network namespaces (the multi-host tests): exit 77 (ctest: skipped, shown as such) when this
 # machine cannot make them — not root, or no permission for `ip netns add` — with the reason.
 require_netns() {

@@ -21,7 +21,7 @@ start controller "$BIN/wmr-controller" "${c[@]}" --robot mario
 start robot "$BIN/wmr-robot" "${c[@]}" --robot mario --wait-readers --wait-for 1 \
   --wait-for-encoders 1
 
-# list: until every endpoint checked below is there (discovery takes a moment: a Fast DDS
+# list: until every endpoint checked below is there, both sides of each topic (discovery takes a moment: a Fast DDS
 # participant may need the others' announcement period, 3 s, to see them).
 for _ in $(seq 20); do
   "$BIN/wmr-topic" list --json --wait-s 1 "${t[@]}" > "$WORK/list.json" 2> "$WORK/list.err" ||
@@ -30,7 +30,8 @@ for _ in $(seq 20); do
 import json, sys
 t = {x["name"]: x for x in json.load(open(sys.argv[1]))["topics"]}
 n = lambda topic, side: len(t.get(topic, {}).get(side, []))
-sys.exit(0 if n("mario/encoders", "readers") and n("mario/pose", "readers") and n("mario/wheel_cmd", "writers") else 1)
+sys.exit(0 if all(n(topic, side) for topic in ("mario/encoders", "mario/pose", "mario/wheel_cmd")
+                  for side in ("readers", "writers")) else 1)
 PY
 done
 /usr/bin/python3 - "$WORK/list.json" <<'PY' || die "wmr-topic list: wrong topics (above)"

@@ -1,13 +1,15 @@
 // wmr-bench-recorder: the recorder's sustained throughput and cost (docs/PERFORMANCE.md).
 //
-//   wmr-bench-recorder [--robots N] [--rate HZ] [--seconds S] [--sweep] [--domain D] [--backend B]
+//   wmr-bench-recorder [--robots N] [--rate HZ] [--seconds S] [--sweep] [--durable] [--domain D]
+//                      [--backend B]
 //   wmr-bench-recorder --publish-only [...]   the load alone, for another subscriber
 //
 // Starts a real wmr-recorder process (real time, robots r0..r{N-1}), publishes the seven
 // per-period topics of every robot (wheel_cmd, encoders, ground_truth, pose, reference,
 // control_state, clock) at HZ with their real-time QoS profiles for S seconds, stops the recorder
 // (SIGINT) and reads the recording back: samples offered / recorded / lost, the recorder's CPU
-// (user + system time over the load phase, from /proc/PID/stat) and its peak RSS (VmHWM).
+// (user + system time over the load phase, from /proc/PID/stat), its peak RSS (VmHWM) and its
+// commits' mean and longest duration (the recording's `commits` metadata; --durable: FULL sync).
 // --sweep: 1 and 10 robots at 20 Hz, then 10 robots at rising rates until a sample is lost; the
 // last lossless rate is the sustained throughput.
 
@@ -23,6 +25,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
 
@@ -45,6 +48,7 @@ struct Options {
   double seconds = 10.0;
   bool sweep = false;
   bool publish_only = false;
+  bool durable = false;
 };
 
 struct Result {
@@ -56,6 +60,8 @@ struct Result {
   double wall_s = 0.0;
   double cpu_s = 0.0;
   double rss_mb = 0.0;
+  double commit_mean_ms = 0.0;
+  double commit_max_ms = 0.0;
 };
 
 double cpu_seconds(pid_t pid) {
@@ -207,7 +213,8 @@ int publish_only(wmr::component::Context& ctx, const Options& o) {
   return 0;
 }
 
-Result measure(wmr::component::Context& ctx, int robots, double rate, double seconds) {
+Result measure(wmr::component::Context& ctx, int robots, double rate, double seconds,
+               bool durable) {
   const fs::path dir =
       fs::temp_directory_path() / ("wmr-bench-recorder-" + std::to_string(::getpid()));
   fs::create_directories(dir);
@@ -226,6 +233,7 @@ Result measure(wmr::component::Context& ctx, int robots, double rate, double sec
                                    file.string(),
                                    "--log-level",
                                    "warn"};
+  if (durable) args.push_back("--durable");
   for (int r = 0; r < robots; ++r) {
     args.push_back("--robot");
     args.push_back("r" + std::to_string(r));
@@ -267,33 +275,38 @@ Result measure(wmr::component::Context& ctx, int robots, double rate, double sec
     res.recorded += t.samples;
     res.gaps += t.seq_gaps;
   }
+  const auto commits = nlohmann::json::parse(rec.meta("commits"));
+  res.commit_mean_ms = commits.at("mean_ms").get<double>();
+  res.commit_max_ms = commits.at("max_ms").get<double>();
   fs::remove_all(dir);
   return res;
 }
 
 void print(const Result& r) {
   const std::uint64_t lost = r.offered > r.recorded ? r.offered - r.recorded : 0;
-  std::printf("%7d %8.0f %12.0f %10llu %10llu %8llu %9llu %9.1f %9.1f\n", r.robots, r.rate,
-              static_cast<double>(r.offered) / (r.wall_s - 0.3),
+  std::printf("%7d %8.0f %12.0f %10llu %10llu %8llu %9llu %9.1f %9.1f %10.2f %10.2f\n", r.robots,
+              r.rate, static_cast<double>(r.offered) / (r.wall_s - 0.3),
               static_cast<unsigned long long>(r.offered),
               static_cast<unsigned long long>(r.recorded), static_cast<unsigned long long>(lost),
-              static_cast<unsigned long long>(r.gaps), 100.0 * r.cpu_s / r.wall_s, r.rss_mb);
+              static_cast<unsigned long long>(r.gaps), 100.0 * r.cpu_s / r.wall_s, r.rss_mb,
+              r.commit_mean_ms, r.commit_max_ms);
   std::fflush(stdout);
 }
 
 int bench(wmr::component::Context& ctx, const Options& o) {
   if (o.publish_only) return publish_only(ctx, o);
-  std::printf("%7s %8s %12s %10s %10s %8s %9s %9s %9s\n", "robots", "rate_hz", "samples/s",
-              "offered", "recorded", "lost", "seq_gaps", "cpu_%", "rss_MB");
+  std::printf("%7s %8s %12s %10s %10s %8s %9s %9s %9s %10s %10s\n", "robots", "rate_hz",
+              "samples/s", "offered", "recorded", "lost", "seq_gaps", "cpu_%", "rss_MB",
+              "commit_ms", "commit_max");
   if (!o.sweep) {
-    print(measure(ctx, o.robots, o.rate, o.seconds));
+    print(measure(ctx, o.robots, o.rate, o.seconds, o.durable));
     return 0;
   }
-  print(measure(ctx, 1, 20.0, o.seconds));
-  print(measure(ctx, 10, 20.0, o.seconds));
+  print(measure(ctx, 1, 20.0, o.seconds, o.durable));
+  print(measure(ctx, 10, 20.0, o.seconds, o.durable));
   double sustained = 0.0;
   for (double rate : {100.0, 200.0, 500.0, 1000.0, 2000.0}) {
-    const Result r = measure(ctx, 10, rate, std::min(o.seconds, 5.0));
+    const Result r = measure(ctx, 10, rate, std::min(o.seconds, 5.0), o.durable);
     print(r);
     if (r.recorded < r.offered) break;
     sustained = static_cast<double>(r.offered) / (r.wall_s - 0.3);
@@ -319,6 +332,7 @@ int main(int argc, char** argv) {
             ->check(CLI::Range(0.5, 3600.0))
             ->capture_default_str();
         app.add_flag("--sweep", o.sweep, "1 and 10 robots at 20 Hz, then rising rates");
+        app.add_flag("--durable", o.durable, "the recorder with --durable (synchronous=FULL)");
         app.add_flag("--publish-only", o.publish_only,
                      "start no recorder: publish the load for another subscriber (bench bridge)");
       },

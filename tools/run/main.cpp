@@ -17,8 +17,10 @@
 // Domain: --domain, else $WMR_DOMAIN, else a free one (150..199, its ports unused, held by a lock
 // file in /tmp for the run). Component logs go to stderr, prefixed with their name (--quiet drops
 // them). Exit code: 0 every step succeeded, 1 a step failed, 2 bad input, 3 a component died,
-// 130 interrupted.
+// 4 the recording is incomplete (the recorder could not write it all: a full disk), 130
+// interrupted.
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -44,6 +46,9 @@
 #include "wmr/config/task_file.hpp"
 
 namespace {
+
+/// The run ended, but the recorder could not write all of it (docs/RELIABILITY.md).
+constexpr int kRecordingIncomplete = 4;
 
 namespace fs = std::filesystem;
 
@@ -305,6 +310,8 @@ int run(Options& o) {
     log = std::fopen(log_path.c_str(), "w");
     if (log != nullptr) lo.out = log;
   }
+  std::vector<wmr::launch::ProcessStats> stats;
+  lo.stats = &stats;
   const auto t0 = std::chrono::steady_clock::now();
   const int rc = wmr::launch::run_deployment(d, lo);
   std::vector<std::pair<std::string, wmr::launch::NetnsSet::LinkBytes>> link_bytes;
@@ -331,6 +338,17 @@ int run(Options& o) {
     std::cerr << "wmr run: the deployment ended with " << rc
               << (rc == wmr::launch::kComponentDied ? " (a component died)" : "") << "\n";
     return rc;
+  }
+  // The recorder could not write the whole run (a full disk, an I/O error: it said which file
+  // and why above): no report, exit 4 (the supervisor's exit code is said).
+  for (const auto& st : stats) {
+    if (st.name == "recorder" && WIFEXITED(st.status) && WEXITSTATUS(st.status) != 0) {
+      std::cerr << "wmr run: the recording " << recording.string()
+                << " is incomplete (the recorder exited with " << WEXITSTATUS(st.status)
+                << "; its errors above say why): no report; the supervisor's exit code was " << rc
+                << "\n";
+      return kRecordingIncomplete;
+    }
   }
   std::optional<wmr::run::Rebuilt> rebuilt_or;
   try {

@@ -41,9 +41,8 @@ Recording::~Recording() = default;
 
 Recording Recording::open(const fs::path& path) {
   Recording r;
+  fs::path p = path;
   for (std::size_t i = 0;; ++i) {
-    const fs::path p = part_path(path, i);
-    if (i > 0 && !fs::exists(p)) break;
     sql::Db db = open_part(p);
     if (!has_table(db, "metadata") || !has_table(db, "topics")) {
       throw RecordingError(p.string() +
@@ -90,6 +89,25 @@ Recording Recording::open(const fs::path& path) {
       it->out_of_order += static_cast<std::uint64_t>(st.integer(8));
     }
     r.parts_.push_back(p);
+    // A part names the next one, a file beside it, when the writer split there ("": the last
+    // part). Without the key (older recordings) the next part is the file with the next name.
+    if (const auto next = meta.find("next_part"); next != meta.end()) {
+      if (next->second.empty()) break;
+      const fs::path name(next->second);
+      if (name.filename() != name || name == "." || name == ".." ||
+          std::find(r.parts_.begin(), r.parts_.end(), p.parent_path() / name) != r.parts_.end()) {
+        throw RecordingError(p.string() + ": next part '" + next->second +
+                             "': expected the name of a new file beside it");
+      }
+      p = p.parent_path() / name;
+      if (!fs::exists(p)) {
+        throw RecordingError(r.parts_.back().string() + ": its next part " + p.string() +
+                             " is missing (keep a recording's parts together)");
+      }
+    } else {
+      p = part_path(path, i + 1);
+      if (!fs::exists(p)) break;
+    }
   }
   return r;
 }

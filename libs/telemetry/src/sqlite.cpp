@@ -1,5 +1,8 @@
 #include "sqlite.hpp"
 
+#include <cerrno>
+#include <cstring>
+
 namespace wmr::telemetry::sql {
 
 Db::Db(const std::filesystem::path& path, int flags) : path_(path) {
@@ -30,7 +33,21 @@ void Db::fail(std::string_view what) const {
   std::string msg = path_.string() + ": " + std::string(what) + ": " + sqlite3_errmsg(db_);
   if (code == SQLITE_NOTADB) msg += " (not an SQLite file: is this a wmr recording?)";
   if (code == SQLITE_CORRUPT) msg += " (the file is truncated or damaged)";
+  const int os_error = sqlite3_system_errno(db_);
+  if (code == SQLITE_FULL || (code == SQLITE_IOERR && (os_error == ENOSPC || os_error == EFBIG))) {
+    msg += " (the disk is full or a file-size limit was reached: " +
+           std::string(std::strerror(os_error != 0 ? os_error : ENOSPC)) + ")";
+  } else if (code == SQLITE_IOERR) {
+    msg += " (an I/O error: the disk is full, at a file-size limit, or failing" +
+           (os_error != 0 ? ": " + std::string(std::strerror(os_error)) : std::string()) + ")";
+  }
+  if (code == SQLITE_BUSY || code == SQLITE_LOCKED) msg += " (another process holds a lock on it)";
+  if (code == SQLITE_READONLY) msg += " (it cannot be written: permissions or a read-only disk)";
   throw RecordingError(msg);
+}
+
+void Db::busy_timeout(std::chrono::milliseconds t) {
+  sqlite3_busy_timeout(db_, static_cast<int>(t.count()));
 }
 
 void Db::exec(const std::string& sql) {

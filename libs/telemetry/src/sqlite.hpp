@@ -3,6 +3,7 @@
 
 #include <sqlite3.h>
 
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -26,6 +27,8 @@ class Db {
   Db& operator=(const Db&) = delete;
 
   void exec(const std::string& sql);
+  /// How long a statement waits for another connection's lock before it fails (default 5 s).
+  void busy_timeout(std::chrono::milliseconds t);
   [[nodiscard]] sqlite3* get() const { return db_; }
   [[nodiscard]] const std::filesystem::path& path() const { return path_; }
   [[noreturn]] void fail(std::string_view what) const;

@@ -89,13 +89,15 @@ struct RecordingWriter::Impl {
   fs::path path;
   WriterOptions options;
 
-  mutable std::mutex mutex;  // queue, counters, metadata
+  mutable std::mutex mutex;  // queue, counters, metadata, health
   std::vector<Pending> queue;
   std::vector<PendingGap> gap_queue;
   std::vector<TopicState> topics;
   std::vector<std::size_t> new_topics;
   std::map<std::string, std::string> metadata;
   bool metadata_dirty = true;
+  WriterHealth health;
+  std::size_t held = 0;  ///< rows of `retry` (under `mutex`: append() bounds the queue with it)
 
   std::mutex db_mutex;  // the database (the thread, flush(), close())
   sql::Db db;
@@ -104,33 +106,53 @@ struct RecordingWriter::Impl {
   SteadyClock::time_point part_start = SteadyClock::now();
   std::vector<fs::path> parts;
   bool closed = false;
+  bool split_given_up = false;
 
   std::condition_variable wake;
   bool stop = false;
   std::thread thread;
 
-  void open_part() {
-    const fs::path p = part_path(path, part);
+  /// A new, empty part file with the recording's schema. Throws RecordingError naming it.
+  [[nodiscard]] sql::Db create_part(const fs::path& p) const {
     if (fs::exists(p) || fs::exists(p.string() + "-wal")) {
       throw RecordingError(p.string() +
                            " already exists: choose another name (a recording is "
                            "never overwritten)");
     }
-    if (!p.parent_path().empty()) fs::create_directories(p.parent_path());
-    db = sql::Db(p, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
-    db.exec("PRAGMA journal_mode=WAL");
-    db.exec("PRAGMA synchronous=NORMAL");
-    db.exec(
-        "CREATE TABLE metadata(key TEXT PRIMARY KEY, value TEXT);"
-        "CREATE TABLE topics(table_name TEXT PRIMARY KEY, robot TEXT, topic TEXT, type TEXT, "
-        "qos TEXT, fields TEXT, samples INTEGER, seq_gaps INTEGER, out_of_order INTEGER);"
-        "CREATE TABLE gaps(table_name TEXT, after_seq INTEGER, next_seq INTEGER, "
-        "missing INTEGER, recv_ns INTEGER);");
+    std::error_code ec;
+    if (!p.parent_path().empty()) fs::create_directories(p.parent_path(), ec);
+    if (ec) throw RecordingError(p.parent_path().string() + ": cannot create: " + ec.message());
+    try {
+      sql::Db d(p, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+      // A file locked by another process: fail this commit soon (it is tried again with the
+      // next), rather than hold the database for seconds.
+      d.busy_timeout(std::chrono::milliseconds(100));
+      d.exec("PRAGMA journal_mode=WAL");
+      d.exec(options.durable ? "PRAGMA synchronous=FULL" : "PRAGMA synchronous=NORMAL");
+      d.exec(
+          "CREATE TABLE metadata(key TEXT PRIMARY KEY, value TEXT);"
+          "CREATE TABLE topics(table_name TEXT PRIMARY KEY, robot TEXT, topic TEXT, type TEXT, "
+          "qos TEXT, fields TEXT, samples INTEGER, seq_gaps INTEGER, out_of_order INTEGER);"
+          "CREATE TABLE gaps(table_name TEXT, after_seq INTEGER, next_seq INTEGER, "
+          "missing INTEGER, recv_ns INTEGER);");
+      return d;
+    } catch (...) {  // a half-made part of ours (not someone's file: that was refused above)
+      std::error_code gone;
+      for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(p.string() + suffix, gone);
+      throw;
+    }
+  }
+
+  /// Makes `d` (a new part at `p`) the current one: every table and the metadata go into it with
+  /// the next batch.
+  void switch_to(sql::Db d, const fs::path& p) {
+    inserts.clear();  // statements first: a connection with live statements does not close
+    db = std::move(d);
     parts.push_back(p);
     part_start = SteadyClock::now();
-    inserts.clear();
     std::lock_guard lock(mutex);
     metadata["part"] = std::to_string(part);
+    metadata["next_part"] = "";  // the last part, until a split names the next one
     metadata_dirty = true;
     new_topics.clear();
     for (std::size_t i = 0; i < topics.size(); ++i) {
@@ -151,19 +173,19 @@ struct RecordingWriter::Impl {
     inserts[index] = std::make_unique<sql::Stmt>(db, insert + ")");
   }
 
-  void write_topic_row(const TopicState& t) {
+  void write_topic_row(const TopicSpec& spec, const TopicCounters& c) {
     sql::Stmt st(db, "INSERT OR REPLACE INTO topics VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
     nlohmann::json fields = nlohmann::json::array();
-    for (const auto& c : t.spec.columns) fields.push_back(c.name);
-    st.bind(1, t.spec.table());
-    st.bind(2, t.spec.robot);
-    st.bind(3, t.spec.topic);
-    st.bind(4, t.spec.type);
-    st.bind(5, t.spec.qos);
+    for (const auto& col : spec.columns) fields.push_back(col.name);
+    st.bind(1, spec.table());
+    st.bind(2, spec.robot);
+    st.bind(3, spec.topic);
+    st.bind(4, spec.type);
+    st.bind(5, spec.qos);
     st.bind(6, fields.dump());
-    st.bind(7, static_cast<std::int64_t>(t.in_part.samples));
-    st.bind(8, static_cast<std::int64_t>(t.in_part.seq_gaps));
-    st.bind(9, static_cast<std::int64_t>(t.in_part.out_of_order));
+    st.bind(7, static_cast<std::int64_t>(c.samples));
+    st.bind(8, static_cast<std::int64_t>(c.seq_gaps));
+    st.bind(9, static_cast<std::int64_t>(c.out_of_order));
     st.step();
   }
 
@@ -176,7 +198,19 @@ struct RecordingWriter::Impl {
     [[nodiscard]] bool empty() const {
       return rows.empty() && gaps.empty() && created.empty() && !meta_dirty;
     }
+    /// `later` after this one (its metadata is the newer).
+    void append(Batch&& later) {
+      rows.insert(rows.end(), std::make_move_iterator(later.rows.begin()),
+                  std::make_move_iterator(later.rows.end()));
+      gaps.insert(gaps.end(), later.gaps.begin(), later.gaps.end());
+      for (std::size_t i : later.created) {
+        if (std::find(created.begin(), created.end(), i) == created.end()) created.push_back(i);
+      }
+      if (later.meta_dirty) meta = std::move(later.meta);
+      meta_dirty = meta_dirty || later.meta_dirty;
+    }
   };
+  Batch retry;  ///< a batch whose commit failed: the head of the next one (db_mutex)
 
   Batch take() {
     Batch b;
@@ -189,24 +223,89 @@ struct RecordingWriter::Impl {
     return b;
   }
 
-  /// One transaction with everything queued; first a new part when this one is full. Caller
-  /// holds db_mutex.
-  void commit(bool may_split = true) {
-    Batch b = take();
-    if (b.empty()) return;
-    if (may_split && !b.rows.empty() && part_is_full()) {
-      finish_part();
-      ++part;
-      open_part();
-      Batch fresh = take();  // every table and the metadata again, and what came meanwhile
-      b.rows.insert(b.rows.end(), std::make_move_iterator(fresh.rows.begin()),
-                    std::make_move_iterator(fresh.rows.end()));
-      b.gaps.insert(b.gaps.end(), fresh.gaps.begin(), fresh.gaps.end());
-      b.created = std::move(fresh.created);
-      b.meta = std::move(fresh.meta);
-      b.meta_dirty = true;
+  void note_error(const std::string& what) {
+    std::lock_guard lock(mutex);
+    health.error = what;
+    ++health.errors;
+  }
+
+  /// One transaction with the failed batch (if any) and everything queued; first a new part when
+  /// this one is full. Never throws: returns the error (empty: committed). Caller holds db_mutex.
+  std::string commit(bool may_split = true) {
+    Batch b = std::move(retry);
+    retry = {};
+    b.append(take());
+    if (b.empty()) return {};
+    if (may_split && !b.rows.empty() && !split_given_up && part_is_full()) split(b);
+    const auto t0 = SteadyClock::now();
+    try {
+      write(b);
+    } catch (const std::exception& e) {
+      abandon_transaction();
+      const std::string what = std::string(e.what()) + " (" + std::to_string(b.rows.size()) +
+                               " samples held, tried again every " +
+                               nlohmann::json(options.commit_period_s).dump() + " s)";
+      retry = std::move(b);
+      {
+        std::lock_guard lock(mutex);
+        held = retry.rows.size();
+        health.failing = true;
+      }
+      note_error(what);
+      return what;
     }
-    write(b);
+    const double took = std::chrono::duration<double>(SteadyClock::now() - t0).count();
+    std::lock_guard lock(mutex);
+    held = 0;
+    health.failing = false;
+    ++health.commits;
+    health.commit_s_sum += took;
+    health.commit_s_max = std::max(health.commit_s_max, took);
+    return {};
+  }
+
+  /// After a failed write: the transaction rolled back, every statement reset for the next try.
+  void abandon_transaction() noexcept {
+    for (auto& st : inserts) {
+      if (st) st->reset();
+    }
+    if (db.get() != nullptr && sqlite3_get_autocommit(db.get()) == 0) {
+      sqlite3_exec(db.get(), "ROLLBACK", nullptr, nullptr, nullptr);
+    }
+  }
+
+  /// Starts the next part, the new file created before the old one is finished: when it cannot
+  /// be created, splitting is given up and the recording goes on in the current part.
+  void split(Batch& b) {
+    const fs::path next = part_path(path, part + 1);
+    sql::Db d;
+    try {
+      d = create_part(next);
+    } catch (const std::exception& e) {
+      split_given_up = true;
+      note_error(std::string(e.what()) + ": no more parts, the recording goes on in " +
+                 parts.back().string());
+      return;
+    }
+    {
+      std::lock_guard lock(mutex);
+      metadata["next_part"] = next.filename().string();  // finish_part() writes it
+    }
+    try {
+      finish_part();
+    } catch (const std::exception& e) {  // what it committed stays; only its end_time is missing
+      abandon_transaction();
+      note_error(std::string(e.what()) + " (finishing " + parts.back().string() + ")");
+    }
+    ++part;
+    switch_to(std::move(d), next);
+    Batch fresh = take();  // every table and the metadata again, and what came meanwhile
+    b.rows.insert(b.rows.end(), std::make_move_iterator(fresh.rows.begin()),
+                  std::make_move_iterator(fresh.rows.end()));
+    b.gaps.insert(b.gaps.end(), fresh.gaps.begin(), fresh.gaps.end());
+    b.created = std::move(fresh.created);
+    b.meta = std::move(fresh.meta);
+    b.meta_dirty = true;
   }
 
   void write(const Batch& b) {
@@ -246,22 +345,22 @@ struct RecordingWriter::Impl {
       }
     }
     // Only the topics this batch knew (`added`): one registered since has no table in this
-    // transaction yet; the next batch creates it and writes its topic row.
-    std::vector<TopicState> snapshot;
+    // transaction yet; the next batch creates it and writes its topic row. The counters count
+    // once the transaction is committed.
+    std::vector<std::pair<TopicSpec, TopicCounters>> rows;
     {
       std::lock_guard lock(mutex);
       for (std::size_t i = 0; i < added.size(); ++i) {
-        topics[i].in_part.samples += added[i].samples;
-        topics[i].in_part.seq_gaps += added[i].seq_gaps;
-      }
-      snapshot.assign(topics.begin(), topics.begin() + static_cast<std::ptrdiff_t>(added.size()));
-    }
-    for (std::size_t i = 0; i < snapshot.size(); ++i) {
-      if (added[i].samples != 0 || added[i].seq_gaps != 0 ||
-          std::find(b.created.begin(), b.created.end(), i) != b.created.end()) {
-        write_topic_row(snapshot[i]);
+        if (added[i].samples != 0 || added[i].seq_gaps != 0 ||
+            std::find(b.created.begin(), b.created.end(), i) != b.created.end()) {
+          TopicCounters c = topics[i].in_part;
+          c.samples += added[i].samples;
+          c.seq_gaps += added[i].seq_gaps;
+          rows.emplace_back(topics[i].spec, c);
+        }
       }
     }
+    for (const auto& [spec, c] : rows) write_topic_row(spec, c);
     if (b.meta_dirty) {
       sql::Stmt st(db, "INSERT OR REPLACE INTO metadata VALUES (?, ?)");
       for (const auto& [k, v] : b.meta) {
@@ -272,6 +371,12 @@ struct RecordingWriter::Impl {
       }
     }
     db.exec("COMMIT");
+    std::lock_guard lock(mutex);
+    for (std::size_t i = 0; i < added.size(); ++i) {
+      topics[i].in_part.samples += added[i].samples;
+      topics[i].in_part.seq_gaps += added[i].seq_gaps;
+      topics[i].total.committed += added[i].samples;
+    }
   }
 
   [[nodiscard]] bool part_is_full() const {
@@ -290,7 +395,7 @@ struct RecordingWriter::Impl {
     return false;
   }
 
-  /// end_time, then the WAL into the file, and closed. Caller holds db_mutex.
+  /// end_time, then the WAL into the file. Caller holds db_mutex.
   void finish_part() {
     Batch b;
     {
@@ -302,19 +407,23 @@ struct RecordingWriter::Impl {
     }
     write(b);
     db.exec("PRAGMA wal_checkpoint(TRUNCATE)");
-    inserts.clear();  // statements first: a connection with live statements does not close
-    db = sql::Db();
   }
 
+  /// Commits every `commit_period_s` at a fixed rate (a late commit does not delay the next).
   void run() {
+    const auto period = std::chrono::duration_cast<SteadyClock::duration>(
+        std::chrono::duration<double>(options.commit_period_s));
+    auto next = SteadyClock::now();
     std::unique_lock lock(mutex);
     while (!stop) {
-      wake.wait_for(lock, std::chrono::duration<double>(options.commit_period_s));
+      next += period;
+      if (const auto now = SteadyClock::now(); next < now) next = now;
+      wake.wait_until(lock, next, [this] { return stop; });
       if (stop) break;
       lock.unlock();
       {
         std::lock_guard db_lock(db_mutex);
-        if (!closed) commit();
+        if (!closed) (void)commit();
       }
       lock.lock();
     }
@@ -333,8 +442,8 @@ RecordingWriter::RecordingWriter(fs::path path, std::map<std::string, std::strin
   impl_->metadata["end_time"] = "";
   {
     std::lock_guard db_lock(impl_->db_mutex);
-    impl_->open_part();
-    impl_->commit();
+    impl_->switch_to(impl_->create_part(impl_->path), impl_->path);
+    if (auto error = impl_->commit(); !error.empty()) throw RecordingError(error);
   }
   impl_->thread = std::thread([this] { impl_->run(); });
 }
@@ -365,6 +474,13 @@ void RecordingWriter::append(std::size_t topic, std::int64_t recv_ns, std::vecto
     throw std::invalid_argument(t.spec.table() + ": a row of " + std::to_string(row.size()) +
                                 " cells, expected " + std::to_string(t.spec.columns.size()));
   }
+  if (impl_->queue.size() + impl_->held >= impl_->options.max_pending) {
+    // The disk has failed for a while: this sample is not kept (its seq is not either, so the
+    // next recorded one shows the gap).
+    ++t.total.dropped;
+    ++impl_->health.dropped;
+    return;
+  }
   ++t.total.samples;
   if (seq && t.spec.has_seq) {
     if (t.last_seq && *seq > *t.last_seq + 1) {
@@ -389,7 +505,7 @@ void RecordingWriter::set_metadata(const std::string& key, const std::string& va
 void RecordingWriter::flush() {
   std::lock_guard db_lock(impl_->db_mutex);
   if (impl_->closed) throw RecordingError(impl_->path.string() + ": flush after close");
-  impl_->commit();
+  if (auto error = impl_->commit(); !error.empty()) throw RecordingError(error);
 }
 
 void RecordingWriter::close() {
@@ -405,12 +521,40 @@ void RecordingWriter::close() {
   {
     std::lock_guard lock(impl_->mutex);
     impl_->metadata["end_time"] = utc_now();
+    const WriterHealth& h = impl_->health;
+    impl_->metadata["commits"] = nlohmann::json{
+        {"count", h.commits},
+        {"mean_ms", h.commits != 0 ? 1e3 * h.commit_s_sum / static_cast<double>(h.commits) : 0.0},
+        {"max_ms", 1e3 * h.commit_s_max},
+        {"durable",
+         impl_->options.durable}}.dump();
+    if (impl_->health.dropped != 0) {
+      impl_->metadata["dropped_samples"] = std::to_string(impl_->health.dropped);
+    }
     impl_->metadata_dirty = true;
   }
-  impl_->commit(/*may_split=*/false);
-  impl_->db.exec("PRAGMA wal_checkpoint(TRUNCATE)");
+  std::string error = impl_->commit(/*may_split=*/false);
+  if (error.empty()) {
+    try {
+      impl_->db.exec("PRAGMA wal_checkpoint(TRUNCATE)");
+    } catch (const std::exception& e) {  // committed, in the WAL: readable, only not merged
+      error = e.what();
+      impl_->note_error(error);
+    }
+  }
   impl_->inserts.clear();
   impl_->db = sql::Db();
+  if (!error.empty()) {
+    throw RecordingError(error + "; closed: " + impl_->parts.back().string() +
+                         " holds what was committed before");
+  }
+}
+
+WriterHealth RecordingWriter::health() const {
+  std::lock_guard lock(impl_->mutex);
+  WriterHealth h = impl_->health;
+  h.held = impl_->queue.size() + impl_->held;
+  return h;
 }
 
 TopicCounters RecordingWriter::counters(std::size_t topic) const {

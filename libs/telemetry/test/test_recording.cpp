@@ -2,12 +2,14 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sqlite3.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
 #include <fstream>
+#include <iterator>
 #include <thread>
 
 #include "wmr/telemetry/reader.hpp"
@@ -189,7 +191,9 @@ TEST_F(RecordingTest, SplitsByDuration) {
   EXPECT_EQ(Recording::open(file).read<bus::Pose>("mario", "pose").size(), 50u);
 }
 
-TEST_F(RecordingTest, SigkillLosesAtMostTheLastSecond) {
+TEST_F(RecordingTest, SigkillLosesAtMostOneCommitPeriod) {
+  // The promise (docs/RELIABILITY.md): a SIGKILL loses at most the samples of the last commit
+  // period (200 ms) and of the commit under way (its own duration, 25 ms allowed).
   const fs::path file = dir_ / "killed.db";
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
@@ -202,7 +206,7 @@ TEST_F(RecordingTest, SigkillLosesAtMostTheLastSecond) {
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1530));
   const std::int64_t killed_at = now_ns();
   ASSERT_EQ(::kill(child, SIGKILL), 0);
   int status = 0;
@@ -212,8 +216,183 @@ TEST_F(RecordingTest, SigkillLosesAtMostTheLastSecond) {
   EXPECT_EQ(rec.meta("end_time"), "");     // it did not end cleanly
   const auto poses = rec.read<bus::Pose>("mario", "pose");
   ASSERT_GT(poses.size(), 100u);
-  EXPECT_GE(poses.back().recv_ns, killed_at - 1'000'000'000) << "lost more than the last second";
+  EXPECT_GE(poses.back().recv_ns, killed_at - 225'000'000)
+      << "lost " << static_cast<double>(killed_at - poses.back().recv_ns) / 1e6
+      << " ms, more than one commit period";
   for (std::size_t k = 0; k < poses.size(); ++k) ASSERT_EQ(poses[k].msg.seq, k);
+}
+
+/// A file-size limit for this process (RLIMIT_FSIZE, with SIGXFSZ ignored so that a write past
+/// it fails with EFBIG, as on a full disk) while it lives.
+class FileSizeLimit {
+ public:
+  explicit FileSizeLimit(rlim_t bytes) {
+    ::getrlimit(RLIMIT_FSIZE, &old_);
+    old_handler_ = ::signal(SIGXFSZ, SIG_IGN);
+    set(bytes);
+  }
+  ~FileSizeLimit() {
+    ::setrlimit(RLIMIT_FSIZE, &old_);
+    ::signal(SIGXFSZ, old_handler_);
+  }
+  FileSizeLimit(const FileSizeLimit&) = delete;
+  FileSizeLimit& operator=(const FileSizeLimit&) = delete;
+  void set(rlim_t bytes) const {
+    rlimit r = old_;
+    r.rlim_cur = std::min(bytes, old_.rlim_max);
+    ::setrlimit(RLIMIT_FSIZE, &r);
+  }
+  void lift() const { ::setrlimit(RLIMIT_FSIZE, &old_); }
+
+ private:
+  rlimit old_{};
+  sighandler_t old_handler_{};
+};
+
+/// Polls until `ok` holds (true) or 5 s passed (false).
+template <class F>
+bool eventually(F ok) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (!ok()) {
+    if (std::chrono::steady_clock::now() >= until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+TEST_F(RecordingTest, AFullDiskIsAnErrorNamingTheFileAndNothingIsLostWhenItRecovers) {
+  const fs::path file = dir_ / "full.db";
+  FileSizeLimit limit(256 * 1024);
+  WriterOptions o;
+  o.commit_period_s = 0.02;
+  RecordingWriter w(file, {}, o);
+  const auto id = w.add_topic(topic_spec<bus::Pose>("mario", "pose", "state"));
+  std::uint32_t k = 0;
+  // Until the disk is "full": the writer keeps the samples and says what failed.
+  ASSERT_TRUE(eventually([&] {
+    for (int i = 0; i < 50; ++i) w.append_message(id, now_ns(), pose(k++));
+    return w.health().failing;
+  }));
+  const WriterHealth failed = w.health();
+  EXPECT_NE(failed.error.find(file.string()), std::string::npos) << failed.error;
+  // A write past RLIMIT_FSIZE: SQLite says "disk I/O error" (a full disk: "database or disk is
+  // full"); both name the file and say what to look at.
+  EXPECT_NE(failed.error.find("the disk is full, at a file-size limit, or failing"),
+            std::string::npos)
+      << failed.error;
+  EXPECT_GT(failed.held, 0u);
+  EXPECT_EQ(failed.dropped, 0u);
+  // What was committed stays readable while the writer fails.
+  EXPECT_GT(Recording::open(file).read<bus::Pose>("mario", "pose").size(), 0u);
+  for (int i = 0; i < 100; ++i) w.append_message(id, now_ns(), pose(k++));
+  // Space again: the held samples go in with the next commit.
+  limit.lift();
+  ASSERT_TRUE(eventually([&] { return !w.health().failing && w.health().held == 0; }));
+  w.close();
+  EXPECT_GE(w.health().errors, 1u);
+  const auto poses = Recording::open(file).read<bus::Pose>("mario", "pose");
+  ASSERT_EQ(poses.size(), k);
+  for (std::uint32_t i = 0; i < k; ++i) ASSERT_EQ(poses[i].msg.seq, i);
+}
+
+TEST_F(RecordingTest, WhileTheDiskStaysFullSamplesBeyondTheBoundAreDroppedAndCounted) {
+  const fs::path file = dir_ / "bounded.db";
+  WriterOptions o;
+  o.commit_period_s = 0.02;
+  o.max_pending = 500;
+  RecordingWriter w(file, {}, o);
+  const auto id = w.add_topic(topic_spec<bus::Pose>("mario", "pose", "state"));
+  w.flush();  // the table is in
+  FileSizeLimit limit(64 * 1024);
+  std::uint32_t k = 0;
+  ASSERT_TRUE(eventually([&] {
+    for (int i = 0; i < 50; ++i) w.append_message(id, now_ns(), pose(k++));
+    return w.health().failing;
+  }));
+  for (int i = 0; i < 2000; ++i) w.append_message(id, now_ns(), pose(k++));
+  const WriterHealth h = w.health();
+  EXPECT_LE(h.held, 500u);
+  EXPECT_GE(h.dropped, 1500u);
+  EXPECT_EQ(w.counters(id).dropped, h.dropped);
+  EXPECT_EQ(w.counters(id).samples + w.counters(id).dropped, k);
+  EXPECT_THROW(w.close(), RecordingError);  // the last commit fails too: said, and closed
+  EXPECT_NO_THROW(Recording::open(file));   // what was committed is readable
+}
+
+TEST_F(RecordingTest, AnExistingSplitTargetIsNamedAndTheRecordingGoesOnInTheCurrentPart) {
+  const fs::path file = dir_ / "split.db";
+  const fs::path taken = part_path(file, 1);
+  {
+    std::ofstream f(taken);
+    f << "someone else's file";
+  }
+  WriterOptions o;
+  o.commit_period_s = 0.02;
+  o.split_bytes = 64 * 1024;
+  RecordingWriter w(file, {}, o);
+  const auto id = w.add_topic(topic_spec<bus::Pose>("mario", "pose", "state"));
+  std::uint32_t k = 0;
+  ASSERT_TRUE(eventually([&] {
+    for (int i = 0; i < 50; ++i) w.append_message(id, now_ns(), pose(k++));
+    return w.health().errors > 0;
+  }));
+  for (int i = 0; i < 100; ++i) w.append_message(id, now_ns(), pose(k++));
+  w.close();
+  const std::string error = w.health().error;
+  EXPECT_NE(error.find(taken.string() + " already exists"), std::string::npos) << error;
+  EXPECT_NE(error.find("goes on in " + file.string()), std::string::npos) << error;
+  EXPECT_EQ(w.parts().size(), 1u);
+  std::ifstream f(taken);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(f), {}), "someone else's file");
+  EXPECT_EQ(Recording::open(file).read<bus::Pose>("mario", "pose").size(), k);
+}
+
+TEST_F(RecordingTest, AFileLockedByAnotherProcessIsAnErrorAndTheSamplesWaitForTheLock) {
+  const fs::path file = dir_ / "locked.db";
+  WriterOptions o;
+  o.commit_period_s = 0.02;
+  RecordingWriter w(file, {}, o);
+  const auto id = w.add_topic(topic_spec<bus::Pose>("mario", "pose", "state"));
+  w.flush();
+  sqlite3* other = nullptr;
+  ASSERT_EQ(sqlite3_open(file.c_str(), &other), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(other, "BEGIN EXCLUSIVE", nullptr, nullptr, nullptr), SQLITE_OK);
+  std::uint32_t k = 0;
+  ASSERT_TRUE(eventually([&] {
+    for (int i = 0; i < 10; ++i) w.append_message(id, now_ns(), pose(k++));
+    return w.health().failing;
+  }));
+  const std::string error = w.health().error;
+  EXPECT_NE(error.find(file.string()), std::string::npos) << error;
+  EXPECT_NE(error.find("another process holds a lock on it"), std::string::npos) << error;
+  sqlite3_exec(other, "COMMIT", nullptr, nullptr, nullptr);
+  sqlite3_close(other);
+  ASSERT_TRUE(eventually([&] { return !w.health().failing && w.health().held == 0; }));
+  w.close();
+  EXPECT_EQ(Recording::open(file).read<bus::Pose>("mario", "pose").size(), k);
+}
+
+TEST_F(RecordingTest, ACraftedNextPartIsRefusedByName) {
+  const fs::path file = dir_ / "crafted.db";
+  {
+    RecordingWriter w(file, {});
+    w.add_topic(topic_spec<bus::Pose>("mario", "pose", "state"));
+  }
+  for (const std::string next : {"../elsewhere.db", "crafted.db", "missing.1.db"}) {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
+    const std::string sql = "UPDATE metadata SET value = '" + next + "' WHERE key = 'next_part'";
+    ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+    try {
+      (void)Recording::open(file);
+      ADD_FAILURE() << "next_part '" << next << "' was followed";
+    } catch (const RecordingError& e) {
+      EXPECT_NE(std::string(e.what()).find(next == "missing.1.db" ? "is missing" : next),
+                std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 TEST_F(RecordingTest, BadInputIsNamed) {

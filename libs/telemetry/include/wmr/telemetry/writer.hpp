@@ -1,8 +1,15 @@
 #pragma once
 /// @file Writing a recording (docs/TELEMETRY.md): one SQLite file in WAL mode, one table per
 /// topic, a metadata table, per-topic sequence-gap counting, commits every `commit_period_s`
-/// from a background thread (a SIGKILL loses at most the samples of the last commit period),
-/// and splitting into parts by size or duration (bounded file size for long recordings).
+/// from a background thread, at a fixed rate (a SIGKILL loses at most the samples of the last
+/// commit period), and splitting into parts by size or duration (bounded file size for long
+/// recordings).
+///
+/// The commit thread never throws (docs/RELIABILITY.md): a commit that fails (disk full, an I/O
+/// error, a file locked by another process) is rolled back, kept, and tried again with the next
+/// one; health() says what failed, naming the file. Meanwhile samples are held in memory, at most
+/// `max_pending`; past that new ones are dropped and counted. A split whose next part cannot be
+/// created (it exists, or the disk is full) is given up: the recording goes on in the current part.
 
 #include <chrono>
 #include <condition_variable>
@@ -44,15 +51,34 @@ struct WriterOptions {
   double commit_period_s = 0.2;   ///< a transaction per period (what a crash can lose)
   std::uint64_t split_bytes = 0;  ///< start a new part past this size (0: never)
   double split_s = 0.0;           ///< start a new part after this long (0: never)
+  /// `synchronous=FULL`: a committed sample survives a power cut, not only a crash of the process
+  /// (its cost: docs/PERFORMANCE.md).
+  bool durable = false;
+  /// Samples held in memory while commits fail; past it new samples are dropped and counted.
+  std::size_t max_pending = 1'000'000;
   /// @throws std::invalid_argument naming the bad value.
   void validate() const;
 };
 
 /// Counters of one topic, over every part so far.
 struct TopicCounters {
-  std::uint64_t samples = 0;
+  std::uint64_t samples = 0;       ///< appended (received)
+  std::uint64_t committed = 0;     ///< of those, in the file (the rest is held, or was lost)
   std::uint64_t seq_gaps = 0;      ///< samples missing between received seq numbers
   std::uint64_t out_of_order = 0;  ///< samples whose seq was not above the newest
+  std::uint64_t dropped = 0;       ///< not recorded: `max_pending` were held while commits failed
+};
+
+/// What went wrong while writing, if anything (RecordingWriter::health()).
+struct WriterHealth {
+  std::string error;          ///< the newest error, naming the file; empty: none so far
+  std::uint64_t errors = 0;   ///< failed commits and splits
+  bool failing = false;       ///< the newest commit failed (its samples are held for the next)
+  std::uint64_t dropped = 0;  ///< samples dropped, every topic
+  std::size_t held = 0;       ///< samples held in memory now (not yet committed)
+  std::uint64_t commits = 0;  ///< transactions committed
+  double commit_s_sum = 0.0;  ///< their total duration (BEGIN to COMMIT, fsync included)
+  double commit_s_max = 0.0;  ///< the longest
 };
 
 /// The path of part `index` of a recording at `path` (part 0 is `path` itself; then
@@ -91,11 +117,17 @@ class RecordingWriter {
   /// Sets (or replaces) a metadata entry; written with the next commit.
   void set_metadata(const std::string& key, const std::string& value);
 
-  /// Commits everything queued now.
+  /// Commits everything queued now. @throws RecordingError when the commit fails (what was
+  /// queued is kept for the next one).
   void flush();
 
-  /// Flushes, writes `end_time` and checkpoints the WAL into the file. Idempotent.
+  /// Flushes, writes `end_time`, `commits` (count, mean and max duration: what --durable costs)
+  /// and `dropped_samples` when some were dropped, checkpoints the
+  /// WAL into the file and closes it. Idempotent. @throws RecordingError when the last commit
+  /// failed: the file is closed anyway and holds everything committed before.
   void close();
+
+  [[nodiscard]] WriterHealth health() const;
 
   [[nodiscard]] TopicCounters counters(std::size_t topic) const;
   [[nodiscard]] const TopicSpec& spec(std::size_t topic) const;

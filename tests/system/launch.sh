@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # wmr-launch on throw-away components (sh, sleep; no DDS): a malformed file → 2 with file:line; a
 # component that dies stops the rest → 3; the exit_with component's code is the launcher's; a
-# stubborn component is SIGKILLed after the grace period; SIGINT to the launcher stops all → 130.
+# stubborn component is SIGKILLed after the grace period; SIGINT to the launcher stops all → 130;
+# restart: on-failure brings a killed component back (WMR_RESTART=n, doubling backoff), up to
+# max_tries.
 # Every PID the launcher reports is checked to be gone at the end.
 #   launch.sh BIN_DIR
 set -uo pipefail
@@ -73,6 +75,51 @@ cat "$WORK/end.log"
 grep -q "^worker *| hello 17 cyclonedds" "$WORK/end.log" || fail "env, domain or backend not passed"
 grep -q "stubborn did not stop within the grace period: SIGKILL" "$WORK/end.log" || fail "no SIGKILL"
 pids_gone "$WORK/end.log" || fail "processes left"
+
+# Restarts: killed twice, it comes back with WMR_RESTART=1, 2 and then ends by itself (0); the
+# exit_with component waits for it. One that always dies stops the run after its last try (3).
+cat > "$WORK/phoenix.sh" <<'SH'
+echo "life ${WMR_RESTART:-0}"
+[ "${WMR_RESTART:-0}" -ge 2 ] && exit 0
+kill -9 $$
+SH
+cat > "$WORK/restart.yaml" <<YAML
+grace_s: 1
+components:
+  - name: phoenix
+    executable: sh
+    args: [$WORK/phoenix.sh]
+    restart: {policy: on-failure, max_tries: 3, backoff_s: 0.1}
+  - name: boss
+    executable: sh
+    args: [-c, "sleep 1.5; exit 0"]
+    exit_with: true
+YAML
+"$BIN/wmr-launch" "$WORK/restart.yaml" > "$WORK/restart.log" 2>&1; rc=$?
+cat "$WORK/restart.log"
+[[ $rc -eq 0 ]] || fail "a restarted component that recovered gave $rc, expected 0"
+grep -q "restarting phoenix in 0.1 s (restart 1 of at most 3)" "$WORK/restart.log" || fail "no first restart"
+grep -q "restarting phoenix in 0.2 s (restart 2 of at most 3)" "$WORK/restart.log" || fail "no doubled backoff"
+grep -q "^phoenix *| life 2" "$WORK/restart.log" || fail "WMR_RESTART not passed"
+grep -q "phoenix exited with 0" "$WORK/restart.log" || fail "the third life did not end by itself"
+pids_gone "$WORK/restart.log" || fail "processes left"
+cat > "$WORK/doomed.yaml" <<'YAML'
+components:
+  - name: doomed
+    executable: sh
+    args: [-c, "exit 9"]
+    restart: {policy: on-failure, max_tries: 2, backoff_s: 0}
+  - name: boss
+    executable: sleep
+    args: ["30"]
+    exit_with: true
+YAML
+"$BIN/wmr-launch" "$WORK/doomed.yaml" > "$WORK/doomed.log" 2>&1; rc=$?
+cat "$WORK/doomed.log"
+[[ $rc -eq 3 ]] || fail "a component that keeps dying gave $rc, expected 3"
+grep -q "doomed died (after 2 restarts, its most): stopping every component" "$WORK/doomed.log" ||
+  fail "no 'after 2 restarts'"
+pids_gone "$WORK/doomed.log" || fail "processes left"
 
 cat > "$WORK/int.yaml" <<'YAML'
 components:

@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "launch/launcher.hpp"
 #include "wmr/config/yaml_reader.hpp"
 
 namespace wmr::launch {
@@ -94,7 +95,7 @@ class Reader : public config::YamlReader<DeploymentError> {
     const std::string what = "component " + std::to_string(index + 1);
     only_keys(n,
               {"name", "host", "executable", "args", "env", "backend", "exit_with", "ok_exit",
-               "participant"},
+               "participant", "restart"},
               what);
     ComponentSpec c;
     if (!n["name"]) fail(n, what + ": 'name' is required");
@@ -119,7 +120,46 @@ class Reader : public config::YamlReader<DeploymentError> {
         c.ok_exit.push_back(static_cast<int>(integer(code, c.name + ".ok_exit item", 0, 255)));
       }
     }
+    if (n["restart"]) c.restart = restart(n["restart"], c.name + ".restart");
     return c;
+  }
+
+  /// `restart: never | on-failure`, or the mapping {policy, max_tries, backoff_s, max_backoff_s}.
+  RestartPolicy restart(const YAML::Node& n, const std::string& what) const {
+    RestartPolicy r;
+    auto mode = [&](const YAML::Node& m) {
+      const std::string v = text(m, what);
+      if (v == "never") return RestartPolicy::Mode::kNever;
+      if (v == "on-failure") return RestartPolicy::Mode::kOnFailure;
+      fail(m, what + " = '" + v + "': expected never or on-failure");
+    };
+    if (n.IsScalar()) {
+      r.mode = mode(n);
+      return r;
+    }
+    if (!n.IsMap()) {
+      fail(n, what + " must be never, on-failure or {policy: on-failure, max_tries: N, ...}");
+    }
+    only_keys(n, {"policy", "max_tries", "backoff_s", "max_backoff_s"}, what);
+    if (!n["policy"]) fail(n, what + ": 'policy' is required (never or on-failure)");
+    r.mode = mode(n["policy"]);
+    if (n["max_tries"]) {
+      r.max_tries = static_cast<int>(integer(n["max_tries"], what + ".max_tries", 1, 1000));
+    }
+    auto seconds = [&](const char* key, double& out) {
+      if (!n[key]) return;
+      out = number(n[key], what + "." + key);
+      if (!(out >= 0.0 && out <= 3600.0)) {
+        fail(n[key], what + "." + key + " = " + shortest(out) + ": expected 0 to 3600 s");
+      }
+    };
+    seconds("backoff_s", r.backoff_s);
+    seconds("max_backoff_s", r.max_backoff_s);
+    if (r.max_backoff_s < r.backoff_s) {
+      fail(n, what + ": max_backoff_s " + shortest(r.max_backoff_s) + " < backoff_s " +
+                  shortest(r.backoff_s) + ": expected max_backoff_s ≥ backoff_s");
+    }
+    return r;
   }
 
   Deployment deployment(const YAML::Node& root, const std::string& default_name) const {
@@ -299,10 +339,24 @@ std::string to_yaml(const Deployment& d) {
     if (c.ok_exit != std::vector<int>{0}) {
       out << YAML::Key << "ok_exit" << YAML::Value << YAML::Flow << c.ok_exit;
     }
+    if (c.restart.mode == RestartPolicy::Mode::kOnFailure) {
+      out << YAML::Key << "restart" << YAML::Value << YAML::Flow << YAML::BeginMap;
+      out << YAML::Key << "policy" << YAML::Value << "on-failure";
+      out << YAML::Key << "max_tries" << YAML::Value << c.restart.max_tries;
+      out << YAML::Key << "backoff_s" << YAML::Value << shortest(c.restart.backoff_s);
+      out << YAML::Key << "max_backoff_s" << YAML::Value << shortest(c.restart.max_backoff_s);
+      out << YAML::EndMap;
+    }
     out << YAML::EndMap;
   }
   out << YAML::EndSeq << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
+}
+
+double RestartPolicy::backoff_before(int n) const {
+  double wait = backoff_s;
+  for (int i = 1; i < n && wait < max_backoff_s; ++i) wait *= 2.0;
+  return std::min(wait, max_backoff_s);
 }
 
 }  // namespace wmr::launch

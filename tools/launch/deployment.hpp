@@ -25,6 +25,10 @@
 ///   - name: board
 ///     executable: wmr-board
 ///     participant: false          # optional: it has no DDS participant (not waited for)
+///   - name: odometry
+///     executable: wmr-odometry
+///     restart: on-failure         # optional: started again when it dies (docs/RELIABILITY.md)
+///     # or restart: {policy: on-failure, max_tries: 3, backoff_s: 0.2, max_backoff_s: 5}
 /// ```
 ///
 /// A multi-host deployment (docs/DEPLOYMENT.md) names its hosts and puts every component on one:
@@ -37,6 +41,7 @@
 ///   - {name: robot, host: robot_pc, executable: wmr-robot, args: [...]}
 /// ```
 
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -64,6 +69,18 @@ struct DiscoveryServerSpec {
   unsigned port = 11811;
 };
 
+/// What the launcher does when a component dies (docs/RELIABILITY.md, "Restarts").
+struct RestartPolicy {
+  enum class Mode : std::uint8_t { kNever, kOnFailure };
+  Mode mode = Mode::kNever;
+  int max_tries = 3;           ///< restarts over the whole run; then its death stops the run
+  double backoff_s = 0.2;      ///< before the first restart; doubled for each next one
+  double max_backoff_s = 5.0;  ///< the doubling stops here
+  /// The wait before restart number `n` (1-based).
+  [[nodiscard]] double backoff_before(int n) const;
+  friend bool operator==(const RestartPolicy&, const RestartPolicy&) = default;
+};
+
 struct ComponentSpec {
   std::string name;
   std::string host;  ///< a HostSpec name; empty in a deployment without hosts
@@ -77,6 +94,8 @@ struct ComponentSpec {
   /// False for a process without a DDS participant (wmr-board): the supervisor does not wait
   /// for it.
   bool participant = true;
+  /// A restarted component gets WMR_RESTART=n (n = 1, 2, ...) in its environment.
+  RestartPolicy restart;
 };
 
 struct Deployment {

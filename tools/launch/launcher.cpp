@@ -169,9 +169,11 @@ struct Child {
   std::string netns_path;  ///< /run/netns/NAME to enter before exec; empty: this one
   bool service = false;    ///< the discovery server: stopped when the others have ended
   int restarts = 0;        ///< a service is started again when it dies, 10 times at most
+  RestartPolicy restart;   ///< of a component (RestartPolicy::kOnFailure: started again)
+  std::optional<Clock::time_point> restart_at;  ///< a restart is due then
   std::string exe;
   std::vector<std::string> argv;
-  std::vector<std::string> envp;
+  std::vector<std::string> envp;  ///< without WMR_RESTART (added for a restart)
   bool exit_with = false;
   std::vector<int> ok_exit;
   pid_t pid = -1;
@@ -257,22 +259,45 @@ bool lock_is_free(const std::string& path) {
   return free;
 }
 
-/// Removes the segments created since `before` that nobody holds (Fast DDS's own rule: the
-/// "<name>_el" lock is free), with their lock and mutex files.
-void remove_shm_zombies(const std::set<std::string>& before) {
+/// The files under /dev/shm that a live process maps now (every /proc/PID/maps readable).
+std::set<std::string> mapped_shm_files() {
+  std::set<std::string> out;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/proc", ec)) {
+    const std::string pid = e.path().filename().string();
+    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream maps(e.path() / "maps");
+    for (std::string line; std::getline(maps, line);) {
+      const auto at = line.find(" /dev/shm/");
+      if (at != std::string::npos) out.insert(line.substr(at + 1));
+    }
+  }
+  return out;
+}
+
+/// Removes the Fast DDS files created since `before` that nobody uses: a port segment whose
+/// "<name>_el" lock is free (Fast DDS's own rule) or that has no lock and no process maps, with
+/// its lock and mutex files; a data-sharing segment (fast_datasharing_*, no lock) that no process
+/// maps. Returns how many segments it removed.
+int remove_shm_zombies(const std::set<std::string>& before) {
   const auto now = fastdds_shm_files();
+  const auto mapped = mapped_shm_files();
+  int removed = 0;
   for (const auto& f : now) {
     if (before.count(f) != 0) continue;
     const std::string name = fs::path(f).filename().string();
     if (name.size() > 3 && name.compare(name.size() - 3, 3, "_el") == 0) continue;
     if (name.rfind("sem.", 0) == 0) continue;
+    if (mapped.count(f) != 0) continue;
     const std::string lock = f + "_el";
     std::error_code ec;
-    if (!fs::exists(lock, ec) || !lock_is_free(lock)) continue;
+    if (fs::exists(lock, ec) && !lock_is_free(lock)) continue;
     fs::remove(f, ec);
     fs::remove(lock, ec);
     fs::remove("/dev/shm/sem." + name + "_mutex", ec);
+    ++removed;
   }
+  return removed;
 }
 
 std::string join_names(const std::vector<std::string>& items) {
@@ -417,6 +442,7 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
     }
     c.exit_with = spec.exit_with;
     c.ok_exit = spec.ok_exit;
+    c.restart = spec.restart;
     c.exe = find_executable(spec, o.exe_dir);
     std::map<std::string, std::string> env;
     for (char** e = environ; *e != nullptr; ++e) {
@@ -444,7 +470,7 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
     if (d.multi_host()) {
       const auto b = env.find("WMR_BACKEND");
       const std::string backend = b == env.end() || b->second.empty() ? "fastdds" : b->second;
-      if (c.service && ++c.restarts <= 10) {
+      if (c.service) {
         env["WMR_DISCOVERY_SERVER_XML"] = dds_files.at("discovery_server");
       } else if (auto f = dds_files.find(spec.host + "/" + backend); f != dds_files.end()) {
         env["WMR_DDS_PROFILE"] = f->second;
@@ -516,8 +542,10 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
     std::vector<char*> argv;
     for (auto& a : c.argv) argv.push_back(a.data());
     argv.push_back(nullptr);
+    std::vector<std::string> env = c.envp;
+    if (c.restarts > 0) env.push_back("WMR_RESTART=" + std::to_string(c.restarts));
     std::vector<char*> envp;
-    for (auto& e : c.envp) envp.push_back(e.data());
+    for (auto& e : env) envp.push_back(e.data());
     envp.push_back(nullptr);
     const pid_t pid = ::fork();
     if (pid == 0) {
@@ -623,12 +651,45 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
         spawn(c);
         continue;
       }
+      // A death (a signal; for any but exit_with also an exit code not in ok_exit) under a
+      // restart policy: started again after its backoff, the others keep running.
+      const bool died = WIFSIGNALED(status) || (!c.exit_with && failed(status, c.ok_exit));
+      if (died && c.restart.mode == RestartPolicy::Mode::kOnFailure &&
+          c.restarts < c.restart.max_tries) {
+        if (WIFSIGNALED(status)) {
+          const int n = remove_shm_zombies(shm_before);
+          if (n > 0)
+            emit(o, width, "launch",
+                 "removed " + std::to_string(n) + " Fast DDS /dev/shm segment(s) it left");
+        }
+        const double wait = c.restart.backoff_before(c.restarts + 1);
+        c.restart_at = Clock::now() + std::chrono::microseconds(static_cast<long>(wait * 1e6));
+        emit(o, width, "launch",
+             "restarting " + c.name + " in " + shortest(wait) + " s (restart " +
+                 std::to_string(c.restarts + 1) + " of at most " +
+                 std::to_string(c.restart.max_tries) + ")");
+        continue;
+      }
       if (c.exit_with) {
         stop_all("end of the task (" + c.name + " exited)",
                  WIFEXITED(status) ? WEXITSTATUS(status) : kComponentDied);
       } else if (failed(status, c.ok_exit)) {
-        stop_all(c.name + " died", kComponentDied);
+        stop_all(c.name + " died" +
+                     (c.restart.mode == RestartPolicy::Mode::kOnFailure
+                          ? " (after " + std::to_string(c.restarts) + " restarts, its most)"
+                          : std::string()),
+                 kComponentDied);
       }
+    }
+    for (auto& c : children) {
+      if (c.running || !c.restart_at || Clock::now() < *c.restart_at) continue;
+      c.restart_at.reset();
+      if (stopping) continue;
+      if (c.fd >= 0) ::close(c.fd);
+      c.fd = -1;
+      c.partial.clear();
+      ++c.restarts;
+      spawn(c);
     }
     if (const int sig = g_signal.exchange(0); sig != 0) {
       if (stopping) {
@@ -650,8 +711,9 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
         stop_all("every component of this part ended", any_failed ? kComponentDied : 0);
       }
     }
-    const bool any_running =
-        std::any_of(children.begin(), children.end(), [](const Child& c) { return c.running; });
+    const bool any_running = std::any_of(children.begin(), children.end(), [&](const Child& c) {
+      return c.running || (c.restart_at && !stopping);
+    });
     if (!any_running) {
       if (!stopping) {
         // Nothing marked exit_with: the deployment ends when every component has.
@@ -691,10 +753,12 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
       o.stats->push_back({c.name, c.pid, c.user_s, c.sys_s, c.vm_hwm_kib, c.status});
     }
   }
-  const bool any_signalled = std::any_of(children.begin(), children.end(), [](const Child& c) {
-    return c.pid > 0 && WIFSIGNALED(c.status);
-  });
-  if (any_signalled) remove_shm_zombies(shm_before);
+  // Whatever a killed component (or one killed earlier and restarted) left, now that none runs.
+  if (const int n = remove_shm_zombies(shm_before); n > 0) {
+    emit(
+        o, width, "launch",
+        "removed " + std::to_string(n) + " Fast DDS /dev/shm segment(s) left by killed components");
+  }
 
   ::sigaction(SIGINT, &old_int, nullptr);
   ::sigaction(SIGTERM, &old_term, nullptr);

@@ -68,6 +68,52 @@ TEST(Deployment, DomainIsDecimalOrRefused) {
       std::string::npos);
 }
 
+TEST(Deployment, RestartPoliciesParseRoundTripAndBadOnesAreNamed) {
+  const auto d = parse_deployment(
+      "components:\n"
+      "  - {name: a, executable: x, restart: on-failure}\n"
+      "  - {name: b, executable: x, restart: {policy: on-failure, max_tries: 5, backoff_s: 0.5, "
+      "max_backoff_s: 2}}\n"
+      "  - {name: c, executable: x}\n",
+      "d.yaml");
+  ASSERT_EQ(d.components.size(), 3u);
+  EXPECT_EQ(d.components[0].restart.mode, RestartPolicy::Mode::kOnFailure);
+  EXPECT_EQ(d.components[0].restart.max_tries, 3);
+  EXPECT_EQ(d.components[1].restart.max_tries, 5);
+  EXPECT_EQ(d.components[2].restart.mode, RestartPolicy::Mode::kNever);
+  // 0.5, 1, 2, then capped at 2.
+  EXPECT_DOUBLE_EQ(d.components[1].restart.backoff_before(1), 0.5);
+  EXPECT_DOUBLE_EQ(d.components[1].restart.backoff_before(2), 1.0);
+  EXPECT_DOUBLE_EQ(d.components[1].restart.backoff_before(3), 2.0);
+  EXPECT_DOUBLE_EQ(d.components[1].restart.backoff_before(9), 2.0);
+  const auto again = parse_deployment(to_yaml(d), "again.yaml");
+  for (std::size_t i = 0; i < 3; ++i)
+    EXPECT_EQ(again.components[i].restart, d.components[i].restart);
+
+  EXPECT_NE(error_of("components:\n  - {name: a, executable: x, restart: always}\n")
+                .find("d.yaml:2: a.restart = 'always': expected never or on-failure"),
+            std::string::npos);
+  EXPECT_NE(error_of("components:\n  - {name: a, executable: x, restart: {max_tries: 2}}\n")
+                .find("a.restart: 'policy' is required"),
+            std::string::npos);
+  EXPECT_NE(error_of("components:\n  - {name: a, executable: x, restart: {policy: on-failure, "
+                     "max_tries: 0}}\n")
+                .find("a.restart.max_tries"),
+            std::string::npos);
+  EXPECT_NE(error_of("components:\n  - {name: a, executable: x, restart: {policy: on-failure, "
+                     "backoff_s: -1}}\n")
+                .find("a.restart.backoff_s = -1: expected 0 to 3600 s"),
+            std::string::npos);
+  EXPECT_NE(error_of("components:\n  - {name: a, executable: x, restart: {policy: on-failure, "
+                     "backoff_s: 3, max_backoff_s: 1}}\n")
+                .find("max_backoff_s 1 < backoff_s 3"),
+            std::string::npos);
+  EXPECT_NE(error_of("components:\n  - {name: a, executable: x, restart: {policy: on-failure, "
+                     "tries: 2}}\n")
+                .find("tries"),
+            std::string::npos);
+}
+
 TEST(Deployment, StructuredKeysAndAliasBombsAreRefused) {
   EXPECT_NE(error_of("{[a]: 1}\n").find("a key must be a plain name"), std::string::npos);
   // Each level doubles the aliased nodes: 2^30 nodes if walked naively.

@@ -141,6 +141,27 @@ add_test(NAME system.recorder.disk_full
 set_tests_properties(system.recorder.sigkill_bound system.recorder.disk_full PROPERTIES
                      LABELS "system;telemetry" TIMEOUT 90 SKIP_RETURN_CODE 77)
 
+# Faults (docs/RELIABILITY.md, the kill table): SIGKILL of each component at a random moment of a
+# real-time parking under restart: on-failure (it comes back; on the command path the watchdog
+# stops the wheels within 3 periods; the goal is reached, or by rule the supervisor stops the
+# run), of a lockstep eight (the launcher stops the rest, exit 3 within 5 s), and of the launcher
+# itself. Every started process gone, nothing left in /dev/shm (each in a /dev/shm of its own:
+# root, else skipped), the recording opens. wmr-run picks its own domain.
+foreach(victim robot odometry planner controller supervisor recorder)
+  add_test(NAME system.faults.realtime.${victim}
+           COMMAND ${WMR_SYS}/faults.sh ${WMR_BIN} realtime ${victim}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME system.faults.lockstep.${victim}
+           COMMAND ${WMR_SYS}/faults.sh ${WMR_BIN} lockstep ${victim}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(system.faults.realtime.${victim} system.faults.lockstep.${victim}
+                       PROPERTIES LABELS "system;faults" TIMEOUT 120 SKIP_RETURN_CODE 77)
+endforeach()
+add_test(NAME system.faults.launcher COMMAND ${WMR_SYS}/faults.sh ${WMR_BIN} launcher
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(system.faults.launcher PROPERTIES LABELS "system;faults" TIMEOUT 120
+                     SKIP_RETURN_CODE 77)
+
 # MCAP export checked by npm's @mcap/core and @foxglove/omgidl-serialization: every record, the
 # index, counts = wmr info, values = the SQLite rows (wmr-run picks its own domain). Skipped (77)
 # only without node or tools/js/node_modules (tools/wmr setup).

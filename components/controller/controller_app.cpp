@@ -23,6 +23,8 @@ using component::Context;
 using std::chrono::steady_clock;
 
 constexpr auto kPoll = std::chrono::milliseconds(20);
+/// A reference older than this many periods is stale (the robot's watchdog_periods).
+constexpr std::uint32_t kReferenceStalePeriods = 3;
 
 /// Why a wait ended.
 enum class Wait { kOk, kStop, kTimeout };
@@ -51,8 +53,10 @@ class RobotServer {
   int run() {
     const int rc = ctx_.options.mode == component::Mode::kLockstep ? lockstep() : realtime();
     ctx_.log->info(
-        "{}: {} periods stepped, {} steps, {} overruns; last pose {:.17g} {:.17g} {:.17g}", robot_,
-        stepped_, steps_started_, overruns_, last_pose_.x, last_pose_.y, last_pose_.theta);
+        "{}: {} periods stepped, {} steps, {} overruns, {} on the step's own reference; last pose "
+        "{:.17g} {:.17g} {:.17g}",
+        robot_, stepped_, steps_started_, overruns_, own_references_, last_pose_.x, last_pose_.y,
+        last_pose_.theta);
     return rc;
   }
 
@@ -270,9 +274,42 @@ class RobotServer {
     std::optional<ReferenceSample> reference;
     bool had_writer = false;
     auto last_step = steady_clock::now();
+    // Started again by the launcher (docs/RELIABILITY.md): the task history (transient local)
+    // holds every step sent so far; only the newest is in force. It is resumed once the newest
+    // pose is in: same time and end as the step began, the law afresh from that pose.
+    bool resume = ctx_.options.restart != 0;
     while (!component::stop_requested()) {
       drain_tasks();
-      while (!tasks_.empty()) {
+      if (resume && pose_k_ && !tasks_.empty()) {
+        resume = false;
+        const bus::Task newest = *std::max_element(
+            tasks_.begin(), tasks_.end(), [](const bus::Task& a, const bus::Task& b) {
+              return std::pair(a.start_period, a.step) < std::pair(b.start_period, b.step);
+            });
+        tasks_.clear();
+        const std::uint32_t k = *pose_k_ + 1;
+        if (newest.kind == bus::TaskKind::kIdle || newest.start_period > k) {
+          tasks_.push_back(newest);  // the end, or a step not begun: as usual
+        } else {
+          try {
+            executor_.resume(component::to_plan_step(newest), newest.start_period, k, last_pose_,
+                             last_velocity_);
+            current_ = newest;
+            running_ = true;
+            reference_k_ = k;
+            reference.reset();
+            ++steps_started_;
+            ctx_.log->warn(
+                "{}: resumed task {} step {} (begun at period {}) at period {} from the "
+                "newest pose",
+                robot_, newest.task_id, newest.step, newest.start_period, k);
+          } catch (const std::invalid_argument& e) {
+            publish_status(newest, k, bus::TaskState::kFailed, e.what());
+            failed_ = true;
+          }
+        }
+      }
+      while (!tasks_.empty() && !resume) {
         t = tasks_.front();
         tasks_.pop_front();
         if (t.kind == bus::TaskKind::kIdle) {
@@ -286,6 +323,8 @@ class RobotServer {
           executor_.start(component::to_plan_step(t), k, last_pose_, last_velocity_);
           current_ = t;
           running_ = true;
+          reference_k_ = k;   // a new step: stale only after kReferenceStalePeriods without one
+          reference.reset();  // the previous step's is not this one's
           ++steps_started_;
         } catch (const std::invalid_argument& e) {
           publish_status(t, k, bus::TaskState::kFailed, e.what());
@@ -295,6 +334,11 @@ class RobotServer {
       while (reference_.take(rm)) {
         if (rm.task_id == current_.task_id && rm.step == current_.step) {
           reference = component::from_message(rm);
+          reference_k_ = rm.seq;
+          if (own_reference_) {
+            ctx_.log->info("{}: references from the planner again (period {})", robot_, rm.seq);
+            own_reference_ = false;
+          }
         }
       }
       bool fresh = false;
@@ -319,6 +363,21 @@ class RobotServer {
       if (!running_) {
         send_zero(*pose_k_);
         continue;
+      }
+      // Tracking: the planner's reference of this period. More than kReferenceStalePeriods old
+      // (the planner died, or its samples stopped), the step's own trajectory gives it instead
+      // (the same trajectory: docs/RELIABILITY.md), not a frozen reference to chase.
+      if (current_.kind == bus::TaskKind::kTrack && reference_k_ &&
+          *pose_k_ > *reference_k_ + kReferenceStalePeriods) {
+        if (!own_reference_) {
+          ctx_.log->warn(
+              "{}: no reference from the planner since period {}: the step's own "
+              "trajectory gives it until the planner is back",
+              robot_, *reference_k_);
+          own_reference_ = true;
+        }
+        reference.reset();
+        ++own_references_;
       }
       task::PeriodInput in;
       in.period = std::max<std::uint64_t>(*pose_k_, executor_.start_period());
@@ -366,6 +425,9 @@ class RobotServer {
   Twist2 last_velocity_;
   std::uint64_t stepped_ = 0;
   std::uint64_t steps_started_ = 0;
+  std::optional<std::uint32_t> reference_k_;  ///< seq of the newest reference of the current step
+  bool own_reference_ = false;        ///< the planner's references are stale: the step's own
+  std::uint64_t own_references_ = 0;  ///< periods tracked on the step's own trajectory
   std::uint32_t overruns_ = 0;
 };
 

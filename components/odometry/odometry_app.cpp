@@ -3,12 +3,88 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
 
 #include "wmr/bus/bus.hpp"
 #include "wmr/component/convert.hpp"
 #include "wmr/odometry/odometry.hpp"
 
 namespace wmr::odometry_app {
+
+std::string to_text(const OdometryState& s) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "wmr-odometry-state/1 %u %.17g %u %u %.17g %.17g %.17g\n",
+                s.sample.seq, s.sample.stamp_s, unsigned{s.sample.ticks_right},
+                unsigned{s.sample.ticks_left}, s.pose.x, s.pose.y, s.pose.theta);
+  return buf;
+}
+
+OdometryState parse_state(const std::string& text, const std::string& what) {
+  std::istringstream in(text);
+  std::string tag;
+  OdometryState s;
+  unsigned long seq = 0;
+  unsigned long right = 0;
+  unsigned long left = 0;
+  std::string rest;
+  in >> tag >> seq >> s.sample.stamp_s >> right >> left >> s.pose.x >> s.pose.y >> s.pose.theta;
+  const bool ok = !in.fail() && tag == "wmr-odometry-state/1" && seq <= 0xffffffffUL &&
+                  right <= 0xffffUL && left <= 0xffffUL && std::isfinite(s.sample.stamp_s) &&
+                  std::isfinite(s.pose.x) && std::isfinite(s.pose.y) &&
+                  std::isfinite(s.pose.theta) && !(in >> rest);
+  if (!ok) {
+    throw std::invalid_argument(what + ": '" + text.substr(0, 120) +
+                                "': expected one line 'wmr-odometry-state/1 seq stamp_s "
+                                "ticks_right ticks_left x y theta' of finite numbers");
+  }
+  s.sample.seq = static_cast<std::uint32_t>(seq);
+  s.sample.ticks_right = static_cast<std::uint16_t>(right);
+  s.sample.ticks_left = static_cast<std::uint16_t>(left);
+  return s;
+}
+
+namespace {
+
+/// Replaces `path` with `s` (a crash leaves the old file or the new one, never half of one).
+void save_state(const std::string& path, const OdometryState& s) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::trunc);
+    f << to_text(s);
+    if (!f.flush()) return;  // a full disk: the previous state stays, the run goes on
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+}
+
+std::optional<OdometryState> load_state(const component::Context& ctx, const OdometryOptions& o) {
+  if (ctx.options.restart == 0 || ctx.options.mode != component::Mode::kRealtime) {
+    return std::nullopt;
+  }
+  if (o.state_file.empty()) {
+    ctx.log->warn(
+        "restart {} without --state-file: the estimate starts again from the initial "
+        "pose",
+        ctx.options.restart);
+    return std::nullopt;
+  }
+  std::ifstream f(o.state_file);
+  if (!f) {
+    ctx.log->warn("restart {}: no {} yet: the estimate starts from the initial pose",
+                  ctx.options.restart, o.state_file);
+    return std::nullopt;
+  }
+  std::string line;
+  std::getline(f, line);
+  return parse_state(line, "--state-file " + o.state_file);
+}
+
+}  // namespace
 
 int run(component::Context& ctx, const OdometryOptions& options) {
   odometry::Odometry odometry(ctx.run_config.odometry);
@@ -29,6 +105,13 @@ int run(component::Context& ctx, const OdometryOptions& options) {
   bool rebaseline = false;
   std::uint64_t writers_seen = 0;
   robot::EncoderSample last;
+  // Restarted: the previous life's newest estimate and the encoder sample it was at.
+  const std::optional<OdometryState> resumed = load_state(ctx, options);
+  if (resumed) {
+    ctx.log->warn("restart {}: going on from sample {} at {:.17g} {:.17g} {:.17g} ({})",
+                  ctx.options.restart, resumed->sample.seq, resumed->pose.x, resumed->pose.y,
+                  resumed->pose.theta, options.state_file);
+  }
   bus::EncoderSample m;
   std::uint64_t samples = 0;
   std::uint32_t last_seq = 0;
@@ -61,6 +144,18 @@ int run(component::Context& ctx, const OdometryOptions& options) {
           ctx.log->info("new encoder writer: baseline at sample {}, estimate kept", m.seq);
           const Pose2 kept = odometry.pose();
           odometry.reset(kept, s);
+        } else if (resumed && s.seq > resumed->sample.seq && s.stamp_s > resumed->sample.stamp_s) {
+          // The same writer's counters: the ticks since the saved sample are integrated.
+          odometry.reset(resumed->pose, resumed->sample);
+          odometry.update(s, s.stamp_s - resumed->sample.stamp_s);
+          ctx.log->info("resumed: samples {}..{} integrated at once", resumed->sample.seq + 1,
+                        m.seq);
+        } else if (resumed) {
+          ctx.log->warn(
+              "resumed: sample {} is not after the saved {} (a new robot process): "
+              "baseline there, estimate kept",
+              m.seq, resumed->sample.seq);
+          odometry.reset(resumed->pose, s);
         } else {
           if (m.seq != 0) ctx.log->warn("first encoder sample is {}, not 0: baseline there", m.seq);
           odometry.reset(options.initial_pose, s);
@@ -79,6 +174,7 @@ int run(component::Context& ctx, const OdometryOptions& options) {
       ++samples;
       ctx.write(pose, component::to_pose_message(ctx.options.robot, m.seq, m.stamp_ns,
                                                  odometry.pose(), odometry.velocity()));
+      if (!options.state_file.empty()) save_state(options.state_file, {last, odometry.pose()});
     }
   }
   const Pose2& p = odometry.pose();

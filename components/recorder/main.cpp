@@ -22,7 +22,8 @@
 // are reliable keep-all and would). Exit code 1 when the recording is incomplete (a sample
 // dropped, or the last commit failed), after it closed the file with what was committed.
 // --durable: synchronous=FULL (a committed sample survives a power cut; its cost is in
-// docs/PERFORMANCE.md).
+// docs/PERFORMANCE.md). Started again by the launcher ($WMR_RESTART), it continues FILE.db in a
+// new part linked after the last one (docs/RELIABILITY.md).
 //
 // Lockstep: the clock readers are created last, once every other reader has matched a writer
 // (or --match-timeout-s passed) and --settle-s more has passed (so that the writers have matched
@@ -264,6 +265,8 @@ int record(wmr::component::Context& ctx, const Options& o) {
   wo.split_bytes = static_cast<std::uint64_t>(o.split_mb * 1024.0 * 1024.0);
   wo.split_s = o.split_s;
   wo.durable = o.durable;
+  // Started again by the launcher: the recording goes on in a new part after the killed one.
+  wo.continue_existing = ctx.options.restart != 0;
   // A file-size limit (ulimit -f) makes a write fail like a full disk, instead of a kill.
   ::signal(SIGXFSZ, SIG_IGN);
   telemetry::RecordingWriter out(recording_path(o), metadata(ctx, o), wo);

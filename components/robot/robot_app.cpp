@@ -18,6 +18,7 @@
 #include "wmr/component/estop.hpp"
 #include "wmr/robot/robot_core.hpp"
 #include "wmr/serial/serial_driver.hpp"
+#include "wmr/util/histogram.hpp"
 
 namespace wmr::robot_app {
 
@@ -29,24 +30,15 @@ using std::chrono::steady_clock;
 constexpr auto kPoll = std::chrono::milliseconds(20);
 
 /// median, p99 and max of `v` (µs) as JSON; nulls when empty.
-nlohmann::json summary_us(std::vector<double> v) {
+/// count, median, p99 and max of a histogram (percentiles within 1/64, util/histogram.hpp).
+nlohmann::json summary_us(const util::Histogram& h) {
+  auto value = [](std::optional<double> v) { return v ? nlohmann::json(*v) : nlohmann::json(); };
   nlohmann::json j;
-  j["count"] = v.size();
-  if (v.empty()) {
-    j["median"] = nullptr;
-    j["p99"] = nullptr;
-    j["max"] = nullptr;
-    return j;
-  }
-  std::sort(v.begin(), v.end());
-  // Nearest rank: the smallest value with at least q of the samples at or below it.
-  auto rank = [&](double q) {
-    const auto i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
-    return v[std::clamp<std::size_t>(i, 1, v.size()) - 1];
-  };
-  j["median"] = rank(0.5);
-  j["p99"] = rank(0.99);
-  j["max"] = v.back();
+  j["count"] = h.count();
+  j["median"] = value(h.quantile(0.5));
+  j["p99"] = value(h.quantile(0.99));
+  j["max"] = value(h.max());
+  if (h.refused() != 0) j["refused"] = h.refused();  // negative: clocks of two hosts
   return j;
 }
 
@@ -183,6 +175,9 @@ class RobotApp {
 
   /// Publishes clock{k}, encoders{k} (if delivered) and ground_truth{k}.
   void publish_period(const robot::RobotCore::Report& r) {
+    period_wall_ns_ = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                          std::chrono::system_clock::now().time_since_epoch())
+                          .count();
     const std::int64_t stamp = component::period_stamp_ns(r.period, core_.config().period_s);
     bus::Clock c;
     c.seq = r.period;
@@ -203,6 +198,27 @@ class RobotApp {
     }
     ctx_.write(clock_, c);
     watch_link(r.period, stamp);
+  }
+
+  /// After period k ended: each time the watchdog stopped the wheels (a command moves them for
+  /// watchdog_periods periods at most, its own included), and each time commands come again:
+  /// logged, and in --report (`watchdog_events`, the newest 100, with the wall clock of the start
+  /// of period k, from which the stop frame is in force).
+  void watch_watchdog(std::uint32_t k) {
+    const std::uint64_t stops = core_.counters().watchdog_stops;
+    const bool stopping = stops > watchdog_seen_;
+    watchdog_seen_ = stops;
+    if (stopping == watchdog_active_) return;
+    watchdog_active_ = stopping;
+    const std::int64_t wall = period_wall_ns_;
+    if (stopping) {
+      ctx_.log->warn("period {}: no valid command for {} periods: wheels stopped (watchdog)", k,
+                     core_.config().guard.watchdog_periods);
+    } else {
+      ctx_.log->info("period {}: commands again: the watchdog let go", k);
+    }
+    if (watchdog_events_.size() >= 100) watchdog_events_.erase(watchdog_events_.begin());
+    watchdog_events_.push_back({{"stopped", stopping}, {"period", k}, {"wall_ns", wall}});
   }
 
   /// robot_status about once a second and at every change of the link's state, which is also
@@ -386,6 +402,7 @@ class RobotApp {
                               driver_now().value_or(*r.delivered_at_s));
       }
       core_.end_period(driver_now());
+      watch_watchdog(r.period);
     }
     return 0;
   }
@@ -433,18 +450,18 @@ class RobotApp {
           core_.receive_command(cmd.seq, component::wheels_of(cmd), driver_now().value_or(sent_at));
           if (cmd.seq == r.period && r.delivered_at_s && !answered) {
             answered = true;
-            latency_us_.push_back(to_us(steady_clock::now() - sensed_at_));
+            latency_us_.add(to_us(steady_clock::now() - sensed_at_));
             // Split by the command's source timestamp (CLOCK_REALTIME of the writer, this host):
             // encoders{k} written → wheel_cmd{k} written (odometry, controller and two hops),
             // and the last hop.
             const auto written = std::chrono::system_clock::time_point(
                 std::chrono::duration_cast<std::chrono::system_clock::duration>(
                     std::chrono::nanoseconds(info.source_timestamp_ns)));
-            upstream_us_.push_back(
+            upstream_us_.add(
                 std::chrono::duration<double, std::micro>(written - sensed_wall_).count());
-            last_hop_us_.push_back(std::chrono::duration<double, std::micro>(
-                                       std::chrono::system_clock::now() - written)
-                                       .count());
+            last_hop_us_.add(std::chrono::duration<double, std::micro>(
+                                 std::chrono::system_clock::now() - written)
+                                 .count());
           }
         }
         const auto now = steady_clock::now();
@@ -456,6 +473,7 @@ class RobotApp {
         if (served_from_) ++unanswered_served_;
       }
       core_.end_period(driver_now());
+      watch_watchdog(r.period);
       if (!served_from_ && core_.counters().accepted > 0) {
         served_from_ = r.period;
         ctx_.log->info("period {}: first command accepted (served)", r.period);
@@ -467,7 +485,7 @@ class RobotApp {
         next = steady_clock::now();
       }
       std::this_thread::sleep_until(next);
-      wakeup_us_.push_back(to_us(steady_clock::now() - next));
+      wakeup_us_.add(to_us(steady_clock::now() - next));
     }
     ctx_.log->info(
         "real time: {} overruns, {} reports unanswered within half a period, {} periods skipped "
@@ -494,6 +512,7 @@ class RobotApp {
                      {"estopped", c.estopped},
                      {"limited", c.limited}};
     j["emergency_stops"] = estop_events_;
+    j["watchdog_events"] = watchdog_events_;
     j["estop_engaged"] = core_.emergency_stopped();
     j["radio_frames_lost"] = core_.frames_lost();
     j["driver"] = core_.driver().name();
@@ -551,31 +570,38 @@ class RobotApp {
   component::EstopLatch latch_;
   /// Samples read before the first period (await_latched_estop()), with their source stamps.
   std::vector<std::pair<bus::EmergencyStop, std::int64_t>> pending_estops_;
-  nlohmann::json estop_events_ = nlohmann::json::array();  ///< each change, for --report
+  nlohmann::json estop_events_ = nlohmann::json::array();     ///< each change, for --report
+  nlohmann::json watchdog_events_ = nlohmann::json::array();  ///< the newest 100, for --report
+  std::uint64_t watchdog_seen_ = 0;
+  std::int64_t period_wall_ns_ = 0;  ///< CLOCK_REALTIME when the current period began
+  bool watchdog_active_ = false;
   std::uint32_t status_every_ = 20;  ///< periods between two statuses (about 1 s)
   std::uint32_t status_seq_ = 0;
   std::optional<std::uint32_t> idle_from_;
   steady_clock::time_point sensed_at_{};  ///< when the newest encoders{k} was written
-  std::vector<double> latency_us_;        ///< real time: encoders{k} → wheel_cmd{k} applied
+  util::Histogram latency_us_;            ///< real time: encoders{k} → wheel_cmd{k} applied
   std::chrono::system_clock::time_point sensed_wall_{};  ///< the same on CLOCK_REALTIME
-  std::vector<double> upstream_us_;  ///< encoders{k} written → wheel_cmd{k} written (source stamp)
-  std::vector<double> last_hop_us_;  ///< wheel_cmd{k} written → applied
-  std::vector<double> wakeup_us_;    ///< real time: wake-up − deadline
+  util::Histogram upstream_us_;  ///< encoders{k} written → wheel_cmd{k} written (source stamp)
+  util::Histogram last_hop_us_;  ///< wheel_cmd{k} written → applied
+  util::Histogram wakeup_us_;    ///< real time: wake-up − deadline
   std::uint64_t overruns_ = 0;
   std::uint64_t unanswered_ = 0;
   std::uint64_t unanswered_served_ = 0;       ///< of those, after the first accepted command
   std::optional<std::uint32_t> served_from_;  ///< real time: the first accepted command's period
 };
 
-/// --resume: the period after the odometry's newest pose (transient local), waiting for it.
-std::uint32_t resume_period(Context& ctx, const RobotOptions& o) {
+/// --resume: the odometry's newest pose (transient local), waiting for it: the next period is
+/// the one after it, and an emulated robot goes on from there (a real one is where it is).
+bus::Pose newest_pose(Context& ctx, const RobotOptions& o) {
   bus::Reader<bus::Pose> pose(*ctx.participant, ctx.topic(bus::topics::kPose), bus::qos::kState);
   const auto deadline = steady_clock::now() + std::chrono::duration_cast<steady_clock::duration>(
                                                   std::chrono::duration<double>(o.match_timeout_s));
   bus::Pose m;
-  std::optional<std::uint32_t> newest;
+  std::optional<bus::Pose> newest;
   while (!component::stop_requested() && steady_clock::now() < deadline) {
-    while (pose.take(m)) newest = std::max(newest.value_or(m.seq), m.seq);
+    while (pose.take(m)) {
+      if (!newest || m.seq > newest->seq) newest = m;
+    }
     if (newest) break;
     pose.wait(kPoll);
   }
@@ -583,8 +609,8 @@ std::uint32_t resume_period(Context& ctx, const RobotOptions& o) {
     throw std::runtime_error("--resume: no " + ctx.topic(bus::topics::kPose) + " in " +
                              std::to_string(o.match_timeout_s) + " s (is the odometry running?)");
   }
-  ctx.log->info("resuming after pose {{{}}}: first period {}", *newest, *newest + 1);
-  return *newest + 1;
+  ctx.log->info("resuming after pose {{{}}}: first period {}", newest->seq, newest->seq + 1);
+  return *newest;
 }
 
 }  // namespace
@@ -594,7 +620,7 @@ std::string check_driver(const std::string& driver) {
   return "'" + driver + "': unknown; expected emulator or serial";
 }
 
-int run(Context& ctx, const RobotOptions& options) {
+int run(Context& ctx, RobotOptions options) {
   if (const std::string why = check_driver(options.driver); !why.empty()) {
     throw std::invalid_argument("--driver " + why);
   }
@@ -604,13 +630,33 @@ int run(Context& ctx, const RobotOptions& options) {
   if (options.driver != "serial" && !options.device.empty()) {
     throw std::invalid_argument("--device " + options.device + ": only with --driver serial");
   }
+  if (ctx.options.restart != 0 && !options.resume) {
+    // Started again by the launcher: go on with the system's period numbering
+    // (docs/RELIABILITY.md).
+    if (ctx.options.mode != component::Mode::kRealtime) {
+      throw std::invalid_argument(
+          "restart in lockstep: the run's periods cannot go on without the robot that counted "
+          "them (restart the whole run)");
+    }
+    ctx.log->info("restart {}: resuming after the odometry's newest pose (--resume)",
+                  ctx.options.restart);
+    options.resume = true;
+  }
   if (options.resume && ctx.options.mode != component::Mode::kRealtime) {
     throw std::invalid_argument("--resume: only in --mode realtime (lockstep starts at period 0)");
   }
   std::uint32_t first = 0;
   if (options.resume) {
     try {
-      first = resume_period(ctx, options);
+      const bus::Pose p = newest_pose(ctx, options);
+      first = p.seq + 1;
+      if (options.driver == "emulator") {
+        options.initial_pose = component::pose_of(p);
+        ctx.log->info(
+            "the emulated robot goes on from the odometry's estimate {:.17g} {:.17g} "
+            "{:.17g}",
+            p.x, p.y, p.theta);
+      }
     } catch (const std::runtime_error& e) {
       ctx.log->error("{}", e.what());
       return 1;

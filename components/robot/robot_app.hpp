@@ -65,6 +65,6 @@ std::string check_driver(const std::string& driver);
 
 /// Runs the robot process. Returns the exit code.
 /// @throws std::invalid_argument for an unknown driver or a bad configuration.
-int run(component::Context& context, const RobotOptions& options);
+int run(component::Context& context, RobotOptions options);
 
 }  // namespace wmr::robot_app

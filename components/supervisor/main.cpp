@@ -14,7 +14,9 @@
 // The task file is loaded and validated before the participant exists; a malformed file exits
 // with 2 and "file:line: reason". Then it sends the steps (supervisor.hpp), logs one line per
 // step start and end, sends an idle task at the end, and exits 0 if every step succeeded, 1
-// otherwise (also when interrupted, or when --wall-timeout-s passed).
+// otherwise (also when interrupted, or when --wall-timeout-s passed). Started again by the
+// launcher ($WMR_RESTART), it stops the robot (an idle task) and exits 1: where the sequence was
+// died with the previous supervisor (docs/RELIABILITY.md).
 
 #include <spdlog/spdlog.h>
 
@@ -141,6 +143,26 @@ int supervise(wmr::component::Context& ctx, Options& o) {
     }
   };
 
+  if (ctx.options.restart != 0) {
+    // Started again by the launcher (docs/RELIABILITY.md): where the sequence was died with the
+    // last supervisor. It does not guess: the robot is stopped now (an idle task in force from
+    // period 0) and the run ends, failed; run the task again to go on.
+    wmr::component::TaskHeader h;
+    h.robot = ctx.options.robot;
+    h.task_id = o.task_id;
+    h.step = seq.steps_total();
+    h.steps_total = seq.steps_total();
+    h.start_period = 0;
+    (void)tasks.wait_for_match(1, std::chrono::seconds(5));  // the controller, at least
+    (void)tasks.write(wmr::component::idle_task(h));
+    ctx.log->error(
+        "restart {}: the sequence of task '{}' was interrupted with the previous "
+        "supervisor: the robot is stopped (idle task); run the task again to go on",
+        ctx.options.restart, plan.name);
+    (void)tasks.wait_for_acks(std::chrono::duration_cast<std::chrono::nanoseconds>(
+        std::chrono::duration<double>(o.linger_s)));
+    return 1;
+  }
   if (!o.expect.empty() && !wait_for_components(ctx, o)) return 1;
   ctx.log->info("task '{}' from {}: {} steps, task id {}", plan.name, o.task_file, n, o.task_id);
   const auto wall_start = SteadyClock::now();

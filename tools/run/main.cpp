@@ -6,6 +6,7 @@
 //           [--mode lockstep|realtime] [--driver emulator|serial]
 //           [--profile ideal|supermario] [--seed N] [--set key=value]...
 //           [--record FILE.db] [--json] [--domain N] [--robot NAME] [--quiet]
+//           [--restart NAME,...]
 //           [--hosts local|netns [--discovery peers|server] [--host-rate HOST=RATE]...]
 //   wmr-run TASK_FILE --from-recording FILE.db [same options as the run]
 //
@@ -59,6 +60,7 @@ struct Options {
   std::string mode = "lockstep";
   std::string driver = "emulator";
   std::vector<std::string> board_args;  ///< --board-arg: more options of wmr-board (faults)
+  std::vector<std::string> restart;     ///< --restart NAME: restart: on-failure for those
   std::string profile = "ideal";
   std::uint64_t seed = 1;
   std::vector<std::string> sets;
@@ -108,6 +110,11 @@ wmr::launch::Deployment make_deployment(const Options& o, const wmr::task::Plan&
   d.components.push_back(component("recorder", {"--out", recording.string(), "--task-file",
                                                 fs::absolute(o.task_file).string()}));
   d.components.push_back(component("odometry", {"--initial-pose", pose}));
+  // Real time: the estimate a restarted odometry goes on from (docs/RELIABILITY.md).
+  if (o.mode == "realtime") {
+    d.components.back().args.insert(d.components.back().args.end(),
+                                    {"--state-file", (run_dir / "odometry.state").string()});
+  }
   d.components.push_back(component("planner", {}));
   d.components.push_back(component("controller", {"--initial-pose", pose}));
   d.components.back().ok_exit = {0, 1};  // 1: a step failed (the supervisor says so too)
@@ -154,6 +161,11 @@ wmr::launch::Deployment make_deployment(const Options& o, const wmr::task::Plan&
     robot.insert(robot.begin(), {"--driver", "emulator"});
   }
   d.components.push_back(component("robot", robot));
+  for (auto& c : d.components) {
+    if (std::find(o.restart.begin(), o.restart.end(), c.name) != o.restart.end()) {
+      c.restart.mode = wmr::launch::RestartPolicy::Mode::kOnFailure;
+    }
+  }
   if (o.hosts == "netns") {
     // robot (+ its boards) on the robot; the control loop on a desk machine; the supervisor and
     // the recorder on a third.
@@ -213,6 +225,15 @@ int run(Options& o) {
   } catch (const std::exception& e) {
     std::cerr << "wmr run: " << e.what() << "\n";
     return 2;
+  }
+  for (const auto& r : o.restart) {
+    static const std::vector<std::string> kNames{"robot",      "odometry",   "planner",
+                                                 "controller", "supervisor", "recorder"};
+    if (std::find(kNames.begin(), kNames.end(), r) == kNames.end()) {
+      std::cerr << "wmr run: --restart '" << r
+                << "': expected robot, odometry, planner, controller, supervisor or recorder\n";
+      return 2;
+    }
   }
   if (!o.board_args.empty() && o.driver != "serial") {
     std::cerr << "wmr run: --board-arg " << o.board_args.front()
@@ -325,6 +346,12 @@ int run(Options& o) {
     fs::copy_file(rec_dir / "board.jsonl", fs::path(recording).replace_extension(".board.jsonl"),
                   fs::copy_options::overwrite_existing, ec);
   }
+  if (!o.record.empty()) {
+    // The robot's report (guard counters, watchdog events, latencies) beside the kept recording.
+    std::error_code ec;
+    fs::copy_file(rec_dir / "robot.json", fs::path(recording).replace_extension(".robot.json"),
+                  fs::copy_options::overwrite_existing, ec);
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (log != nullptr) std::fclose(log);
   if (rc != 0 && rc != 1) {
@@ -409,6 +436,10 @@ int main(int argc, char** argv) {
                  "emulator | serial (the wheel boards of wmr-board over a pty: docs/DRIVERS.md)")
       ->check(CLI::IsMember({"emulator", "serial"}))
       ->capture_default_str();
+  app.add_option("--restart", o.restart,
+                 "restart: on-failure (3 tries, backoff 0.2 s doubling) for these components "
+                 "(docs/RELIABILITY.md)")
+      ->delimiter(',');
   app.add_option("--board-arg", o.board_args,
                  "--driver serial: one more option of wmr-board, e.g. --board-arg=--unplug-at=3 "
                  "(repeatable; faults in real time only)");

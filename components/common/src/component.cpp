@@ -268,6 +268,13 @@ int run_main(std::string_view component, int argc, char** argv,
   }
   try {
     ctx.options.domain = default_domain();
+    if (const std::string r = env_or("WMR_RESTART", "0"); r != "0") {
+      if (r.size() > 6 || r.find_first_not_of("0123456789") != std::string::npos) {
+        throw std::invalid_argument("WMR_RESTART = '" + r +
+                                    "': expected a restart count in decimal digits");
+      }
+      ctx.options.restart = static_cast<unsigned>(std::stoul(r));
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wmr-%s: %s\n", name.c_str(), e.what());
     return 2;
@@ -315,6 +322,11 @@ int run_main(std::string_view component, int argc, char** argv,
     log->info("{} mode, profile {}, seed {}, backend {}, domain {}", to_string(ctx.options.mode),
               ctx.options.profile, ctx.options.seed, ctx.participant->backend(),
               ctx.participant->domain_id());
+    if (ctx.options.restart != 0) {
+      log->warn(
+          "started again by the launcher (restart {}): docs/RELIABILITY.md says what it resumes",
+          ctx.options.restart);
+    }
     const int rc = run(ctx);
     log->info("exit {}", rc);
     return rc;

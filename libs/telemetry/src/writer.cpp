@@ -143,6 +143,45 @@ struct RecordingWriter::Impl {
     }
   }
 
+  /// `path` exists (a recorder started again): its chain of parts is followed to the last one,
+  /// which gets `next_part` = a new part, made the current one.
+  void continue_after_last_part() {
+    std::vector<fs::path> chain{path};
+    for (;;) {
+      sql::Db d(chain.back(), SQLITE_OPEN_READWRITE);
+      std::string next;
+      bool has_key = false;
+      {
+        sql::Stmt st(d, "SELECT value FROM metadata WHERE key = 'next_part'");
+        if (st.step()) {
+          has_key = true;
+          next = st.text(0);
+        }
+      }
+      fs::path candidate =
+          has_key ? chain.back().parent_path() / next : part_path(path, chain.size());
+      if ((has_key && next.empty()) || (!has_key && !fs::exists(candidate))) {
+        // The last part: it names the new one (its end_time stays empty if it was killed).
+        const fs::path fresh = part_path(path, chain.size());
+        sql::Stmt link(d, "INSERT OR REPLACE INTO metadata VALUES ('next_part', ?)");
+        link.bind(1, fresh.filename().string());
+        sql::Db nd = create_part(fresh);
+        link.step();
+        part = chain.size();
+        parts = chain;
+        switch_to(std::move(nd), fresh);
+        return;
+      }
+      if (std::find(chain.begin(), chain.end(), candidate) != chain.end() ||
+          fs::path(next).filename() != fs::path(next) || !fs::exists(candidate)) {
+        throw RecordingError(chain.back().string() + ": next part '" + candidate.string() +
+                             "' is missing or loops: cannot continue this recording (choose "
+                             "another --out)");
+      }
+      chain.push_back(candidate);
+    }
+  }
+
   /// Makes `d` (a new part at `p`) the current one: every table and the metadata go into it with
   /// the next batch.
   void switch_to(sql::Db d, const fs::path& p) {
@@ -442,6 +481,12 @@ RecordingWriter::RecordingWriter(fs::path path, std::map<std::string, std::strin
   impl_->metadata["end_time"] = "";
   {
     std::lock_guard db_lock(impl_->db_mutex);
+    if (options.continue_existing && fs::exists(impl_->path)) {
+      impl_->continue_after_last_part();
+      if (auto error = impl_->commit(); !error.empty()) throw RecordingError(error);
+      impl_->thread = std::thread([this] { impl_->run(); });
+      return;
+    }
     impl_->switch_to(impl_->create_part(impl_->path), impl_->path);
     if (auto error = impl_->commit(); !error.empty()) throw RecordingError(error);
   }

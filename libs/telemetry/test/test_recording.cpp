@@ -222,6 +222,38 @@ TEST_F(RecordingTest, SigkillLosesAtMostOneCommitPeriod) {
   for (std::size_t k = 0; k < poses.size(); ++k) ASSERT_EQ(poses[k].msg.seq, k);
 }
 
+TEST_F(RecordingTest, ARestartedRecorderContinuesInANewPartAfterTheKilledOne) {
+  const fs::path file = dir_ / "restarted.db";
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {  // the first life: 50 samples committed, then killed mid-recording
+    RecordingWriter w(file, {{"mode", "realtime"}});
+    const auto id = w.add_topic(topic_spec<bus::Pose>("mario", "pose", "state"));
+    for (std::uint32_t k = 0; k < 50; ++k) w.append_message(id, k, pose(k));
+    w.flush();
+    ::kill(::getpid(), SIGKILL);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  WriterOptions plain;
+  EXPECT_THROW(RecordingWriter(file, {}, plain), RecordingError);  // never overwritten
+  WriterOptions o;
+  o.continue_existing = true;
+  for (std::uint32_t life = 1; life <= 2; ++life) {  // two more lives, each in a new part
+    RecordingWriter w(file, {{"mode", "realtime"}}, o);
+    const auto id = w.add_topic(topic_spec<bus::Pose>("mario", "pose", "state"));
+    for (std::uint32_t k = 50 * life; k < 50 * (life + 1); ++k) w.append_message(id, k, pose(k));
+    w.close();
+    EXPECT_EQ(w.parts().back(), part_path(file, life));
+  }
+  const auto rec = Recording::open(file);
+  EXPECT_EQ(rec.parts().size(), 3u);
+  const auto poses = rec.read<bus::Pose>("mario", "pose");
+  ASSERT_EQ(poses.size(), 150u);
+  for (std::uint32_t k = 0; k < 150; ++k) ASSERT_EQ(poses[k].msg.seq, k);
+}
+
 /// A file-size limit for this process (RLIMIT_FSIZE, with SIGXFSZ ignored so that a write past
 /// it fails with EFBIG, as on a full disk) while it lives.
 class FileSizeLimit {

@@ -24,6 +24,21 @@ StepExecutor::StepExecutor(const control::CommandPathConfig& path, double period
 
 void StepExecutor::start(const PlanStep& step, std::uint64_t start_period, const Pose2& pose,
                          const Twist2& velocity) {
+  begin(step, start_period, start_period, pose, velocity);
+}
+
+void StepExecutor::resume(const PlanStep& step, std::uint64_t start_period, std::uint64_t now,
+                          const Pose2& pose, const Twist2& velocity) {
+  if (now < start_period) {
+    throw std::invalid_argument("step '" + step.label + "': resumed at period " +
+                                std::to_string(now) + ", before its start " +
+                                std::to_string(start_period));
+  }
+  begin(step, start_period, now, pose, velocity);
+}
+
+void StepExecutor::begin(const PlanStep& step, std::uint64_t start_period, std::uint64_t now,
+                         const Pose2& pose, const Twist2& velocity) {
   std::shared_ptr<const trajectory::Trajectory> trajectory;
   if (step.kind == StepKind::kTrack) trajectory = trajectory::make_trajectory(step.trajectory);
   // The duration may come off the wire (a task message): bounded before it becomes a count.
@@ -36,8 +51,8 @@ void StepExecutor::start(const PlanStep& step, std::uint64_t start_period, const
   if (step.kind == StepKind::kWait) {
     controller_.stop();
   } else {
-    const ReferenceSample r0 =
-        trajectory ? trajectory->sample(0.0) : goal_reference(step.goal, 0.0);
+    const double t0 = static_cast<double>(now - start_period) * period_s_;
+    const ReferenceSample r0 = trajectory ? trajectory->sample(t0) : goal_reference(step.goal, t0);
     controller_.start_task(step.task, {pose, r0, std::nullopt}, velocity);  // may throw
   }
   step_ = step;

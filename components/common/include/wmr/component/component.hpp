@@ -67,6 +67,9 @@ struct CommonOptions {
   /// --identity NAME (default $WMR_IDENTITY, else $WMR_COMPONENT, else the component's kind):
   /// the identity in secure_dir this process authenticates as.
   std::string identity;
+  /// $WMR_RESTART: the launcher started this process again after it died, the n-th time (0: the
+  /// first start). What a restart means per component: docs/RELIABILITY.md.
+  unsigned restart = 0;
   Mode mode = Mode::kLockstep;
   std::string profile = "ideal";
   std::uint64_t seed = 1;

@@ -52,6 +52,13 @@ class StepExecutor {
   void start(const PlanStep& step, std::uint64_t start_period, const Pose2& pose,
              const Twist2& velocity);
 
+  /// Resumes `step`, started at `start_period`, at period `now` ≥ start_period (a controller
+  /// started again, docs/RELIABILITY.md): the step keeps its time and its end (both count from
+  /// `start_period`); the law starts afresh from the latest estimate with the reference of `now`.
+  /// @throws std::invalid_argument as start() does, or when `now` < start_period.
+  void resume(const PlanStep& step, std::uint64_t start_period, std::uint64_t now,
+              const Pose2& pose, const Twist2& velocity);
+
   /// No step: later periods command zero (a wait step does the same while it lasts).
   void stop();
 
@@ -68,6 +75,9 @@ class StepExecutor {
   [[nodiscard]] const control::Controller& controller() const { return controller_; }
 
  private:
+  void begin(const PlanStep& step, std::uint64_t start_period, std::uint64_t now, const Pose2& pose,
+             const Twist2& velocity);
+
   control::Controller controller_;
   double period_s_;
   std::optional<PlanStep> step_;

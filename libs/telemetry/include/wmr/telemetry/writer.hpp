@@ -56,6 +56,9 @@ struct WriterOptions {
   bool durable = false;
   /// Samples held in memory while commits fail; past it new samples are dropped and counted.
   std::size_t max_pending = 1'000'000;
+  /// An existing recording at the path is continued, not refused: a new part is linked after its
+  /// last one (a recorder started again after it died, docs/RELIABILITY.md).
+  bool continue_existing = false;
   /// @throws std::invalid_argument naming the bad value.
   void validate() const;
 };
@@ -90,7 +93,8 @@ std::int64_t now_ns();
 
 class RecordingWriter {
  public:
-  /// Creates `path` (an existing file there is refused: nothing is overwritten) with `metadata`.
+  /// Creates `path` (an existing file there is refused: nothing is overwritten, unless
+  /// `continue_existing`: then a new part follows its last part) with `metadata`.
   /// @throws RecordingError when it exists or cannot be written; std::invalid_argument for bad
   /// options.
   RecordingWriter(std::filesystem::path path, std::map<std::string, std::string> metadata,

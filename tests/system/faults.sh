@@ -1,0 +1,131 @@
+#!/usr/bin/env bash
+# Kill a component (SIGKILL) at a random moment of a run and check what docs/RELIABILITY.md says
+# happens (ctest system.faults.*). In a /dev/shm of its own (own_dev_shm: root, else skipped).
+#   faults.sh BIN_DIR realtime COMPONENT   forward_parking_polar in real time, every component
+#       under restart: on-failure (wmr run --restart). The killed one comes back; when it was on
+#       the command path the robot's watchdog stopped the wheels within 3 periods (150 ms) of the
+#       kill; the run ends as the table says (0: the goal is reached; supervisor: 1, by rule).
+#   faults.sh BIN_DIR lockstep COMPONENT   the eight in lockstep, no restarts: the launcher stops
+#       the rest at once, wmr run exits 3 within 5 s of the kill.
+#   faults.sh BIN_DIR launcher             wmr run itself is killed in real time: its components
+#       get SIGTERM (PR_SET_PDEATHSIG) and end within 5 s.
+# Every case: every process the launcher started is gone, nothing is left in /dev/shm, and the
+# recording opens (wmr info).
+set -uo pipefail
+source "$(dirname "$0")/common.sh"
+own_dev_shm "$@"
+BIN="$1" MODE="$2" VICTIM="${3:-}"
+TASKS="$(cd "$(dirname "$0")/../../deploy/tasks" && pwd)"
+WORK="$(mktemp -d /tmp/wmr-faults-XXXXXX)"
+RUN_PID=""
+cleanup() {
+  [[ -n "$RUN_PID" ]] && kill -TERM "$RUN_PID" 2>/dev/null
+  wait 2>/dev/null
+  [[ -n "${KEEP:-}" ]] || rm -rf "$WORK"
+}
+trap cleanup EXIT
+die() { tail -n 60 "$WORK/run.log" >&2; fail "$@"; }
+now_ns() { date +%s%N; }
+child_of() {  # child_of PID NAME: the PID of the launcher's child process NAME
+  pgrep -P "$1" -x "$2" | head -1
+}
+started_pids() { grep -o 'started [a-z]* (pid [0-9]*)' "$WORK/run.log" | grep -o '[0-9]*)' | tr -d ')'; }
+all_gone() {  # every process the launcher started has ended (waits up to 5 s)
+  local p left
+  for _ in $(seq 50); do
+    left=""
+    for p in $(started_pids); do kill -0 "$p" 2>/dev/null && left+=" $p"; done
+    [[ -z "$left" ]] && return 0
+    sleep 0.1
+  done
+  echo "still running:$left" >&2
+  return 1
+}
+shm_empty() {  # nothing of Fast DDS in this test's own /dev/shm
+  local left
+  left="$(fastdds_shm_files /dev/shm | tr '\n' ' ')"
+  [[ -z "$left" ]] || { echo "left in /dev/shm: $left" >&2; return 1; }
+}
+wait_for_line() {  # wait_for_line REGEX SECONDS
+  for _ in $(seq $(( $2 * 10 ))); do
+    grep -qE "$1" "$WORK/run.log" && return 0
+    sleep 0.1
+  done
+  return 1
+}
+
+case "$MODE" in
+realtime)
+  "$BIN/wmr-run" "$TASKS/forward_parking_polar.yaml" --mode realtime --record "$WORK/rec.db" \
+    --restart robot,odometry,planner,controller,supervisor,recorder > "$WORK/run.log" 2>&1 &
+  RUN_PID=$!
+  wait_for_line "first command accepted" 20 || die "the run did not start"
+  # A random moment 1.5–4 s into the parking (it takes about 10 s).
+  sleep "$(/usr/bin/python3 -c 'import random; print(round(1.5 + 2.5 * random.random(), 3))')"
+  victim="$(child_of "$RUN_PID" "wmr-$VICTIM")"
+  [[ -n "$victim" ]] || die "no wmr-$VICTIM under the launcher"
+  killed_at="$(now_ns)"
+  kill -KILL "$victim"
+  wait "$RUN_PID"; rc=$?
+  RUN_PID=""
+  cat "$WORK/run.log" | grep -v "\[info\]" | tail -n 40
+  grep -q "$VICTIM killed by signal 9" "$WORK/run.log" || die "the launcher did not see the kill"
+  grep -q "restarting $VICTIM in" "$WORK/run.log" || die "$VICTIM was not restarted"
+  expected=0
+  [[ "$VICTIM" == supervisor ]] && expected=1  # by rule: it stops the robot, the run fails
+  [[ $rc -eq $expected ]] || die "wmr run exited with $rc, expected $expected"
+  if [[ "$VICTIM" == odometry || "$VICTIM" == controller ]]; then
+    # On the command path: the watchdog stopped the wheels, within 3 periods of the kill.
+    /usr/bin/python3 - "$WORK/rec.robot.json" "$killed_at" <<'PY' || die "the wheels did not stop in time"
+import json, sys
+j = json.load(open(sys.argv[1]))
+killed = int(sys.argv[2])
+stops = [e for e in j["watchdog_events"] if e["stopped"] and e["wall_ns"] > killed - 50_000_000]
+if not stops:
+    sys.exit("no watchdog stop after the kill: %s" % j["watchdog_events"])
+after_ms = (stops[0]["wall_ns"] - killed) / 1e6
+print("wheels stopped by the watchdog %.1f ms after the kill (period %d)" % (after_ms, stops[0]["period"]))
+sys.exit(0 if after_ms <= 150 + 20 else "more than 3 periods (150 ms) + 20 ms")
+PY
+  fi
+  if [[ "$VICTIM" == recorder ]]; then
+    [[ -e "$WORK/rec.1.db" ]] || die "the restarted recorder made no second part"
+  fi
+  ;;
+lockstep)
+  "$BIN/wmr-run" "$TASKS/eight_matched.yaml" --record "$WORK/rec.db" > "$WORK/run.log" 2>&1 &
+  RUN_PID=$!
+  wait_for_line "lockstep: clock readers" 20 || die "the run did not start"
+  sleep "$(/usr/bin/python3 -c 'import random; print(round(0.1 + 0.6 * random.random(), 3))')"
+  victim="$(child_of "$RUN_PID" "wmr-$VICTIM")"
+  [[ -n "$victim" ]] || die "no wmr-$VICTIM under the launcher (the run ended first?)"
+  killed_at="$(now_ns)"
+  kill -KILL "$victim"
+  wait "$RUN_PID"; rc=$?
+  ended_at="$(now_ns)"
+  RUN_PID=""
+  grep -v "\[info\]" "$WORK/run.log" | tail -n 20
+  grep -q "$VICTIM killed by signal 9" "$WORK/run.log" || die "the launcher did not see the kill"
+  [[ $rc -eq 3 ]] || die "wmr run exited with $rc, expected 3 (a component died)"
+  echo "wmr run ended $(( (ended_at - killed_at) / 1000000 )) ms after the kill"
+  (( ended_at - killed_at < 5000000000 )) || die "more than 5 s to stop the rest"
+  ;;
+launcher)
+  "$BIN/wmr-run" "$TASKS/forward_parking_polar.yaml" --mode realtime --record "$WORK/rec.db" \
+    > "$WORK/run.log" 2>&1 &
+  RUN_PID=$!
+  wait_for_line "first command accepted" 20 || die "the run did not start"
+  sleep 2
+  kill -KILL "$RUN_PID"
+  wait "$RUN_PID" 2>/dev/null
+  RUN_PID=""
+  ;;
+*) fail "unknown mode '$MODE': expected realtime, lockstep or launcher" ;;
+esac
+
+all_gone || die "processes left after the run"
+shm_empty || die "Fast DDS files left in /dev/shm"
+"$BIN/wmr-recording" info "$WORK/rec.db" > "$WORK/info.txt" 2>&1 ||
+  { cat "$WORK/info.txt"; die "the recording does not open"; }
+grep -E "parts|samples" "$WORK/info.txt" | head -3
+echo OK

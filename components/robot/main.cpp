@@ -60,6 +60,9 @@ int main(int argc, char** argv) {
         app.add_flag("--resume", o.resume,
                      "realtime: replace a robot process mid-deployment: continue the period "
                      "numbering after the odometry's last pose (waits --match-timeout for it)");
+        app.add_option("--report-every-s", o.report_every_s,
+                       "real time: write --report also every S s, with that window's latencies")
+            ->check(wmr::config::cli::seconds());
         app.add_option("--report", o.report_file,
                        "write the guard's counters, latency and jitter as JSON to FILE at exit");
       },

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -451,6 +452,7 @@ class RobotApp {
           if (cmd.seq == r.period && r.delivered_at_s && !answered) {
             answered = true;
             latency_us_.add(to_us(steady_clock::now() - sensed_at_));
+            window_latency_us_.add(to_us(steady_clock::now() - sensed_at_));
             // Split by the command's source timestamp (CLOCK_REALTIME of the writer, this host):
             // encoders{k} written → wheel_cmd{k} written (odometry, controller and two hops),
             // and the last hop.
@@ -486,6 +488,14 @@ class RobotApp {
       }
       std::this_thread::sleep_until(next);
       wakeup_us_.add(to_us(steady_clock::now() - next));
+      if (options_.report_every_s > 0.0 && !options_.report_file.empty() &&
+          steady_clock::now() >= next_report_) {
+        write_report(0);
+        window_latency_us_ = {};
+        next_report_ =
+            steady_clock::now() + std::chrono::duration_cast<steady_clock::duration>(
+                                      std::chrono::duration<double>(options_.report_every_s));
+      }
     }
     ctx_.log->info(
         "real time: {} overruns, {} reports unanswered within half a period, {} periods skipped "
@@ -548,10 +558,23 @@ class RobotApp {
       j["sense_to_command_written_us"] = summary_us(upstream_us_);
       j["command_hop_us"] = summary_us(last_hop_us_);
       j["wakeup_jitter_us"] = summary_us(wakeup_us_);
+      if (options_.report_every_s > 0.0) {
+        j["window"] = {{"sense_to_actuate_us", summary_us(window_latency_us_)}};
+      }
     }
-    std::ofstream f(options_.report_file);
-    f << j.dump(2) << "\n";
-    if (!f) ctx_.log->error("--report {}: cannot write", options_.report_file);
+    // Replaced whole (write, then rename): a reader never sees half a report.
+    const std::string tmp = options_.report_file + ".tmp";
+    {
+      std::ofstream f(tmp);
+      f << j.dump(2) << "\n";
+      if (!f.flush()) {
+        ctx_.log->error("--report {}: cannot write", tmp);
+        return;
+      }
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, options_.report_file, ec);
+    if (ec) ctx_.log->error("--report {}: {}", options_.report_file, ec.message());
   }
 
   Context& ctx_;
@@ -580,6 +603,8 @@ class RobotApp {
   std::optional<std::uint32_t> idle_from_;
   steady_clock::time_point sensed_at_{};  ///< when the newest encoders{k} was written
   util::Histogram latency_us_;            ///< real time: encoders{k} → wheel_cmd{k} applied
+  util::Histogram window_latency_us_;     ///< the same since the last periodic report
+  steady_clock::time_point next_report_ = steady_clock::now();
   std::chrono::system_clock::time_point sensed_wall_{};  ///< the same on CLOCK_REALTIME
   util::Histogram upstream_us_;  ///< encoders{k} written → wheel_cmd{k} written (source stamp)
   util::Histogram last_hop_us_;  ///< wheel_cmd{k} written → applied

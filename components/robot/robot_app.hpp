@@ -58,6 +58,9 @@ struct RobotOptions {
   /// Real time: continue after the newest `<robot>/pose` (a robot process replacing another).
   bool resume = false;
   std::string report_file;  ///< written at exit (JSON) when not empty
+  /// Real time: also every this many seconds while it runs, with the latencies of that window
+  /// (`window`), for long runs (tools/bench/soak.sh). 0: only at exit.
+  double report_every_s = 0.0;
 };
 
 /// Empty if `driver` is available in this build, else why not (listing those that are).

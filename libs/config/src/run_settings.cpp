@@ -63,6 +63,26 @@ const std::map<std::string, Setter>& setters() {
            c.uplink->p_loss = c.downlink->p_loss = v;
          }
        }},
+      // Bursty loss (Gilbert–Elliott, every frame lost in the bad state): per-frame chances to
+      // enter and to leave a burst (mean loss p_gb / (p_gb + p_bg), mean burst 1 / p_bg frames).
+      {"radio.p_good_to_bad",
+       [](RunConfig& c, double v) {
+         if (c.uplink) {
+           c.uplink->loss = c.downlink->loss = link::LossModel::kGilbertElliott;
+           c.uplink->p_good_to_bad = c.downlink->p_good_to_bad = v;
+           c.uplink->loss_in_good = c.downlink->loss_in_good = 0.0;
+           c.uplink->loss_in_bad = c.downlink->loss_in_bad = 1.0;
+         }
+       }},
+      {"radio.p_bad_to_good",
+       [](RunConfig& c, double v) {
+         if (c.uplink) {
+           c.uplink->loss = c.downlink->loss = link::LossModel::kGilbertElliott;
+           c.uplink->p_bad_to_good = c.downlink->p_bad_to_good = v;
+           c.uplink->loss_in_good = c.downlink->loss_in_good = 0.0;
+           c.uplink->loss_in_bad = c.downlink->loss_in_bad = 1.0;
+         }
+       }},
       {"radio.bit_rate_bps",
        [](RunConfig& c, double v) {
          if (c.uplink) c.uplink->bit_rate_bps = c.downlink->bit_rate_bps = v;

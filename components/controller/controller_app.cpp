@@ -47,7 +47,12 @@ class RobotServer {
         control_state_(*ctx.participant, topic(bus::topics::kControlState),
                        ctx.qos(bus::topics::kControlState)),
         status_(*ctx.participant, topic(bus::topics::kTaskStatus), bus::qos::kCommand),
-        last_pose_(o.initial_pose) {}
+        last_pose_(o.initial_pose) {
+    pose_.on_event(component::writer_watch(
+        ctx, pose_.topic(), "no command is sent: the robot's watchdog stops the wheels"));
+    reference_.on_event(component::writer_watch(
+        ctx, reference_.topic(), "tracking goes on along the step's own trajectory"));
+  }
 
   /// Runs until the end (idle task, clock writer gone), a signal or a time-out. Exit code.
   int run() {
@@ -275,26 +280,37 @@ class RobotServer {
     bool had_writer = false;
     auto last_step = steady_clock::now();
     // Started again by the launcher (docs/RELIABILITY.md): the task history (transient local)
-    // holds every step sent so far; only the newest is in force. It is resumed once the newest
-    // pose is in: same time and end as the step began, the law afresh from that pose.
+    // holds every step sent so far, and may come in over several drains; only the newest is in
+    // force. Once the newest pose is in, for 1 s, a task that began already is resumed if it is
+    // newer than the one in force (same time and end as it began, the law afresh from the pose)
+    // and dropped if older; an idle task, or one that has not begun, goes the usual way.
     bool resume = ctx_.options.restart != 0;
+    std::optional<steady_clock::time_point> resume_until;
+    std::optional<std::pair<std::uint32_t, std::uint32_t>> resumed;  ///< (start_period, step)
     while (!component::stop_requested()) {
       drain_tasks();
-      if (resume && pose_k_ && !tasks_.empty()) {
-        resume = false;
-        const bus::Task newest = *std::max_element(
-            tasks_.begin(), tasks_.end(), [](const bus::Task& a, const bus::Task& b) {
-              return std::pair(a.start_period, a.step) < std::pair(b.start_period, b.step);
-            });
-        tasks_.clear();
+      if (resume && pose_k_ && !resume_until)
+        resume_until = steady_clock::now() + std::chrono::seconds(1);
+      if (resume && resume_until && steady_clock::now() >= *resume_until) resume = false;
+      if (resume && resume_until) {
         const std::uint32_t k = *pose_k_ + 1;
-        if (newest.kind == bus::TaskKind::kIdle || newest.start_period > k) {
-          tasks_.push_back(newest);  // the end, or a step not begun: as usual
-        } else {
+        std::deque<bus::Task> keep;
+        std::optional<bus::Task> newest;
+        for (const bus::Task& task : tasks_) {
+          if (task.kind == bus::TaskKind::kIdle || task.start_period > k) {
+            keep.push_back(task);
+          } else if (!newest || std::pair(task.start_period, task.step) >
+                                    std::pair(newest->start_period, newest->step)) {
+            newest = task;
+          }
+        }
+        tasks_ = std::move(keep);
+        if (newest && (!resumed || std::pair(newest->start_period, newest->step) > *resumed)) {
+          resumed = std::pair(newest->start_period, newest->step);
           try {
-            executor_.resume(component::to_plan_step(newest), newest.start_period, k, last_pose_,
+            executor_.resume(component::to_plan_step(*newest), newest->start_period, k, last_pose_,
                              last_velocity_);
-            current_ = newest;
+            current_ = *newest;
             running_ = true;
             reference_k_ = k;
             reference.reset();
@@ -302,14 +318,14 @@ class RobotServer {
             ctx_.log->warn(
                 "{}: resumed task {} step {} (begun at period {}) at period {} from the "
                 "newest pose",
-                robot_, newest.task_id, newest.step, newest.start_period, k);
+                robot_, newest->task_id, newest->step, newest->start_period, k);
           } catch (const std::invalid_argument& e) {
-            publish_status(newest, k, bus::TaskState::kFailed, e.what());
+            publish_status(*newest, k, bus::TaskState::kFailed, e.what());
             failed_ = true;
           }
         }
       }
-      while (!tasks_.empty() && !resume) {
+      while (!tasks_.empty() && !(resume && !pose_k_)) {
         t = tasks_.front();
         tasks_.pop_front();
         if (t.kind == bus::TaskKind::kIdle) {

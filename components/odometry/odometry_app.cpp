@@ -92,6 +92,8 @@ int run(component::Context& ctx, const OdometryOptions& options) {
                                            ctx.link_qos());
   bus::Writer<bus::Pose> pose(*ctx.participant, ctx.topic(bus::topics::kPose),
                               ctx.qos(bus::topics::kPose));
+  encoders.on_event(
+      component::writer_watch(ctx, encoders.topic(), "no pose until the robot reports again"));
   // Lockstep stamps lie on the emulator's inner grid: convert them back to its exact doubles.
   const double tick_s =
       ctx.options.mode == component::Mode::kLockstep ? ctx.run_config.robot.inner_period_s : 0.0;

@@ -26,6 +26,8 @@ int run(component::Context& ctx) {
   bus::Reader<bus::Task> tasks(*ctx.participant, ctx.topic(bus::topics::kTask), bus::qos::kCommand);
   bus::Reader<bus::Clock> clocks(*ctx.participant, ctx.topic(bus::topics::kClock),
                                  ctx.qos(bus::topics::kClock));
+  clocks.on_event(
+      component::writer_watch(ctx, clocks.topic(), "no reference until the robot is back"));
   bus::Writer<bus::ReferenceSample> reference(*ctx.participant, ctx.topic(bus::topics::kReference),
                                               ctx.qos(bus::topics::kReference));
   const double ts = ctx.run_config.period_s;

@@ -267,6 +267,7 @@ int record(wmr::component::Context& ctx, const Options& o) {
   wo.durable = o.durable;
   // Started again by the launcher: the recording goes on in a new part after the killed one.
   wo.continue_existing = ctx.options.restart != 0;
+  if (const char* run = std::getenv("WMR_RUN_ID"); run != nullptr) wo.run_id = run;
   // A file-size limit (ulimit -f) makes a write fail like a full disk, instead of a kill.
   ::signal(SIGXFSZ, SIG_IGN);
   telemetry::RecordingWriter out(recording_path(o), metadata(ctx, o), wo);

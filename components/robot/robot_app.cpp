@@ -107,7 +107,10 @@ class RobotApp {
         estop_(*ctx.participant, ctx.topic(bus::topics::kEmergencyStop),
                ctx.qos(bus::topics::kEmergencyStop)),
         status_every_(std::max<std::uint32_t>(
-            1, static_cast<std::uint32_t>(std::lround(1.0 / core_.config().period_s)))) {}
+            1, static_cast<std::uint32_t>(std::lround(1.0 / core_.config().period_s)))) {
+    wheel_cmd_.on_event(component::writer_watch(
+        ctx_, wheel_cmd_.topic(), "the watchdog stops the wheels 3 periods after the last one"));
+  }
 
   int run() {
     const int rc = ctx_.options.mode == component::Mode::kLockstep ? lockstep() : realtime();

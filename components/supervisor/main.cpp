@@ -117,6 +117,8 @@ int supervise(wmr::component::Context& ctx, Options& o) {
                                              bus::qos::kCommand);
   bus::Reader<bus::TaskStatus> statuses(*ctx.participant, ctx.topic(bus::topics::kTaskStatus),
                                         bus::qos::kCommand);
+  statuses.on_event(wmr::component::writer_watch(ctx, statuses.topic(),
+                                                 "a step cannot end until the controller is back"));
   bus::Reader<bus::EmergencyStop> estops(*ctx.participant, ctx.topic(bus::topics::kEmergencyStop),
                                          ctx.qos(bus::topics::kEmergencyStop));
   wmr::component::EstopLatch estop;

@@ -39,6 +39,7 @@ fail() { echo "FAIL: $*" >&2; shm_check || true; exit 1; }
 own_dev_shm() {
   [[ -n "${WMR_OWN_DEV_SHM:-}" ]] && return 0
   [[ "$(id -u)" == 0 ]] || { echo "SKIP: a /dev/shm of its own needs root"; exit 77; }
+  unshare -m true 2>/dev/null || { echo "SKIP: no mount namespace here (unshare -m)"; exit 77; }
   WMR_OWN_DEV_SHM=1 exec unshare -m bash -c \
     'mount -t tmpfs -o size=512m,mode=1777 wmrshm /dev/shm || exit 77; exec bash "$0" "$@"' \
     "$0" "$@"

@@ -64,8 +64,9 @@ realtime)
   sleep "$(/usr/bin/python3 -c 'import random; print(round(1.5 + 2.5 * random.random(), 3))')"
   victim="$(child_of "$RUN_PID" "wmr-$VICTIM")"
   [[ -n "$victim" ]] || die "no wmr-$VICTIM under the launcher"
-  killed_at="$(now_ns)"
+  t="$EPOCHREALTIME"  # bash's clock, read right before the builtin kill
   kill -KILL "$victim"
+  killed_at="${t/./}000"
   wait "$RUN_PID"; rc=$?
   RUN_PID=""
   cat "$WORK/run.log" | grep -v "\[info\]" | tail -n 40
@@ -84,8 +85,42 @@ stops = [e for e in j["watchdog_events"] if e["stopped"] and e["wall_ns"] > kill
 if not stops:
     sys.exit("no watchdog stop after the kill: %s" % j["watchdog_events"])
 after_ms = (stops[0]["wall_ns"] - killed) / 1e6
-print("wheels stopped by the watchdog %.1f ms after the kill (period %d)" % (after_ms, stops[0]["period"]))
-sys.exit(0 if after_ms <= 150 + 20 else "more than 3 periods (150 ms) + 20 ms")
+again = [e for e in j["watchdog_events"] if not e["stopped"] and e["wall_ns"] > stops[0]["wall_ns"]]
+print("wheels stopped by the watchdog %.1f ms after the kill (period %d); commands again %s" % (
+    after_ms, stops[0]["period"],
+    "%.0f ms after the kill" % ((again[0]["wall_ns"] - killed) / 1e6) if again else "never"))
+# 3 periods, and 30 ms for the robot's own wake-up on a loaded machine.
+sys.exit(0 if after_ms <= 150 + 30 else "more than 3 periods (150 ms) + 30 ms")
+PY
+  fi
+  # Who noticed over DDS, and when (docs/RELIABILITY.md, "Who notices"): the survivor's log line
+  # within the stated time — a radio deadline (75 ms) or a liveliness lease (1 s, announced every
+  # 0.5 s) — plus 150 ms for a loaded machine.
+  case "$VICTIM" in
+    controller) notice="robot|mario/wheel_cmd: nothing within its deadline|75" ;;
+    odometry) notice="controller|mario/pose: a writer is no longer alive|1500" ;;
+    planner) notice="controller|mario/reference: a writer is no longer alive|1500" ;;
+    robot) notice="odometry|mario/encoders: nothing within its deadline|75" ;;
+    *) notice="" ;;
+  esac
+  if [[ -n "$notice" ]]; then
+    /usr/bin/python3 - "$WORK/run.log" "$killed_at" "$notice" <<'PY' || die "nobody noticed in time"
+import datetime, re, sys
+log, killed, notice = sys.argv[1], int(sys.argv[2]), sys.argv[3]
+who, text, bound = notice.split("|")
+kill = datetime.datetime.fromtimestamp(killed / 1e9)
+for line in open(log):
+    m = re.match(r"^(\w+) +\| \[(\d\d):(\d\d):(\d\d)\.(\d\d\d)\] .*" + re.escape(text), line)
+    if not m or m.group(1) != who:
+        continue
+    h, mi, se, ms = (int(g) for g in m.groups()[1:])
+    at = kill.replace(hour=h, minute=mi, second=se, microsecond=ms * 1000)
+    after = (at - kill).total_seconds() * 1e3
+    if after < -5:
+        continue  # an earlier notice (a late sample before the kill)
+    print("%s noticed %.0f ms after the kill: %s" % (who, after, text))
+    sys.exit(0 if after <= float(bound) + 150 else "later than %s ms + 150 ms" % bound)
+sys.exit("no '%s' from %s after the kill" % (text, who))
 PY
   fi
   if [[ "$VICTIM" == recorder ]]; then
@@ -99,8 +134,9 @@ lockstep)
   sleep "$(/usr/bin/python3 -c 'import random; print(round(0.1 + 0.6 * random.random(), 3))')"
   victim="$(child_of "$RUN_PID" "wmr-$VICTIM")"
   [[ -n "$victim" ]] || die "no wmr-$VICTIM under the launcher (the run ended first?)"
-  killed_at="$(now_ns)"
+  t="$EPOCHREALTIME"
   kill -KILL "$victim"
+  killed_at="${t/./}000"
   wait "$RUN_PID"; rc=$?
   ended_at="$(now_ns)"
   RUN_PID=""

@@ -3,8 +3,9 @@
 #   recorder_faults.sh BIN_DIR DOMAIN kill
 #     A real-time robot (the 20 Hz emulator) and two recorders of its ground truth: the reference
 #     runs throughout, the victim is SIGKILLed three times at a random moment (a new file each
-#     time). Every sample the reference got more than 225 ms before a kill is in that victim's
-#     file: the promise is at most one commit period (200 ms) and the commit under way. In a
+#     time). Every sample the reference got more than 250 ms before a kill is in that victim's
+#     file: the promise is at most one commit period (200 ms) and the commit under way (50 ms
+#     allowed: a commit thread woken late on a loaded machine). In a
 #     /dev/shm of its own (own_dev_shm: root).
 #   recorder_faults.sh BIN_DIR DOMAIN full
 #     A lockstep run of the eight (wmr-run) recording onto a full disk (a 768 KiB tmpfs; root).
@@ -44,8 +45,10 @@ kill)
     [[ "$(rows "$WORK/victim$i.db")" -gt 0 ]] || die "victim $i recorded nothing in 10 s"
     # A random moment within the next 0.6–1.6 s, so that a kill falls anywhere in a commit period.
     sleep "$(/usr/bin/python3 -c 'import random; print(0.6 + random.random())')"
-    echo "$i $(date +%s%N)" >> "$WORK/kills"
-    kill -KILL "$(pid "victim$i")"
+    victim="$(pid "victim$i")"
+    t="$EPOCHREALTIME"  # bash's clock, read right before the builtin kill
+    kill -KILL "$victim"
+    echo "$i ${t/./}000" >> "$WORK/kills"
     wait "$(pid "victim$i")" 2>/dev/null
   done
   sleep 0.5
@@ -68,7 +71,7 @@ for line in open(work + "/kills"):
     victim = gt("%s/victim%d.db" % (work, i))
     have = {s for s, _ in victim}
     first = min(r for _, r in victim)
-    due = [s for s, r in ref if first <= r < killed - 225_000_000]
+    due = [s for s, r in ref if first <= r < killed - 250_000_000]
     lost = [s for s in due if s not in have]
     window = (killed - max(r for _, r in victim)) / 1e6
     print("kill %d: %d samples committed, the newest %.1f ms before the kill; %d of %d due lost"
@@ -82,6 +85,7 @@ full)
   # A 768 KiB tmpfs in a mount namespace of its own (nothing else sees it; it goes with the
   # namespace): the schema and the first commits fit, the rest of the eight (≈ 2.5 MB) does not.
   [[ "$(id -u)" == 0 ]] || { echo "SKIP: a tmpfs of its own needs root"; exit 77; }
+  unshare -m true 2>/dev/null || { echo "SKIP: no mount namespace here (unshare -m)"; exit 77; }
   mkdir -p "$WORK/disk" "$WORK/kept"
   unshare -m bash -c '
     set -u

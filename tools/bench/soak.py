@@ -10,8 +10,9 @@ posture step that parks and then holds the robot at its goal for the whole soak 
 still carries encoders, a pose, a command); one wmr-controller and one wmr-recorder serve them
 all. Every --sample-s: each process's RSS (VmRSS), open fds and threads, and each robot's
 sense-to-actuate p99 over that window. At the end: per process kind the RSS growth after a
-one-minute warm-up (MB, and MB/hour), the fd and thread counts seen, the p99 per window (min,
-median, max), commands unanswered, and the samples the recording lost (seq gaps).
+one-minute warm-up until the last two samples (MB, and MB/hour), the fd and thread counts seen,
+the p99 per window (min, median, max), commands unanswered, and the samples the recording lost
+(seq gaps). `--summarize-only DIR`: the summary of an earlier soak's samples again.
 Writes DIR/samples.jsonl, DIR/summary.json and DIR/soak.db (the recording).
 """
 import argparse
@@ -96,7 +97,12 @@ def main():
     ap.add_argument("--backend", default="fastdds", choices=["fastdds", "cyclonedds"])
     ap.add_argument("--domain", type=int, default=229)
     ap.add_argument("--out", default="out/soak")
+    ap.add_argument("--summarize-only", action="store_true",
+                    help="only summarize the samples already in --out")
     a = ap.parse_args()
+    if a.summarize_only:
+        print(json.dumps(summarize(os.path.abspath(a.out), a, 0), indent=1))
+        return 0
     if not (0 < a.minutes <= 24 * 60):
         sys.exit("--minutes %g: expected (0, 1440]" % a.minutes)
     if not (1 <= a.robots <= 64):
@@ -161,7 +167,10 @@ def main():
 
 def summarize(out, a, rc):
     rows = [json.loads(l) for l in open(os.path.join(out, "samples.jsonl"))]
-    warm = [r for r in rows if r["t_s"] >= 60.0] or rows
+    # After a one-minute warm-up, and before the end (the last two samples may see processes
+    # stopping: fewer threads and fds).
+    end = rows[-1]["t_s"] - 2 * a.sample_s if rows else 0.0
+    warm = [r for r in rows if 60.0 <= r["t_s"] <= end] or rows
     kinds = {}
     for r in warm:
         for n, st in r["procs"].items():

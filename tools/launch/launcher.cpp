@@ -429,6 +429,12 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
     }
   }
   const std::string expect = join_names(expected_participants(d));
+  char host[64] = {};
+  ::gethostname(host, sizeof host - 1);
+  const std::string run_id = std::string(host) + "-" + std::to_string(::getpid()) + "-" +
+                             std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                                std::chrono::system_clock::now().time_since_epoch())
+                                                .count());
   const std::string allow = join_names(host_addresses(d));
   std::vector<Child> children;
   std::set<std::string> backends;  ///< of the secure participants
@@ -464,6 +470,8 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
       env["WMR_SECURE"] = secure;
       env["WMR_IDENTITY"] = spec.name;
     }
+    env.erase("WMR_RESTART");    // set for a restart only (spawn), never inherited
+    env["WMR_RUN_ID"] = run_id;  // this launch: a restarted recorder continues only its own
     env["WMR_COMPONENT"] = spec.name;
     env["WMR_HOST"] = spec.host.empty() ? "local" : spec.host;
     env["WMR_EXPECT"] = expect;
@@ -700,8 +708,9 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
     }
     if (!stopping) {
       // The discovery server serves the others: once they have all ended, it is stopped.
-      const bool others_running = std::any_of(
-          children.begin(), children.end(), [](const Child& c) { return c.running && !c.service; });
+      const bool others_running = std::any_of(children.begin(), children.end(), [](const Child& c) {
+        return (c.running || c.restart_at) && !c.service;
+      });
       const bool services_running = std::any_of(
           children.begin(), children.end(), [](const Child& c) { return c.running && c.service; });
       if (!others_running && services_running) {

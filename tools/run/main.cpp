@@ -369,9 +369,11 @@ int run(Options& o) {
   // The recorder could not write the whole run (a full disk, an I/O error: it said which file
   // and why above): no report, exit 4 (the supervisor's exit code is said).
   for (const auto& st : stats) {
-    if (st.name == "recorder" && WIFEXITED(st.status) && WEXITSTATUS(st.status) != 0) {
+    if (st.name == "recorder" && (!WIFEXITED(st.status) || WEXITSTATUS(st.status) != 0)) {
       std::cerr << "wmr run: the recording " << recording.string()
-                << " is incomplete (the recorder exited with " << WEXITSTATUS(st.status)
+                << " is incomplete (the recorder "
+                << (WIFEXITED(st.status) ? "exited with " + std::to_string(WEXITSTATUS(st.status))
+                                         : std::string("was killed"))
                 << "; its errors above say why): no report; the supervisor's exit code was " << rc
                 << "\n";
       return kRecordingIncomplete;

@@ -9,6 +9,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -209,6 +210,40 @@ void Context::report_write_failure(std::string_view topic, bus::WriteResult r) c
       "write on {} failed: {} (the sample is not sent; in lockstep a reader has stopped "
       "taking samples)",
       topic, bus::to_string(r));
+}
+
+bus::EventHandler writer_watch(const Context& ctx, std::string topic, std::string meaning) {
+  struct State {
+    std::mutex mutex;
+    bool lost = false;
+    std::uint32_t deadlines_said = 0;
+    std::chrono::steady_clock::time_point said_at{};
+  };
+  auto state = std::make_shared<State>();
+  return [log = ctx.log, topic = std::move(topic), meaning = std::move(meaning),
+          state](const bus::Event& e) {
+    std::lock_guard lock(state->mutex);
+    if (e.kind == bus::EventKind::kLivelinessChanged) {
+      if (e.change < 0) {
+        state->lost = true;
+        log->info(
+            "{}: a writer is no longer alive ({} left; it ended, or was silent for its "
+            "lease){}{}",
+            topic, e.current, meaning.empty() ? "" : ": ", meaning);
+      } else if (e.change > 0 && state->lost) {
+        state->lost = false;
+        log->info("{}: a writer is alive again ({} alive)", topic, e.current);
+      }
+    } else if (e.kind == bus::EventKind::kDeadlineMissed) {
+      const auto now = std::chrono::steady_clock::now();
+      if (state->deadlines_said == 0 || now - state->said_at >= std::chrono::seconds(5)) {
+        log->info("{}: nothing within its deadline ({} missed so far){}{}", topic, e.total,
+                  meaning.empty() ? "" : ": ", meaning);
+        state->deadlines_said = e.total;
+        state->said_at = now;
+      }
+    }
+  };
 }
 
 std::shared_ptr<bus::Participant> make_participant(const CommonOptions& o, std::string_view name) {

@@ -113,7 +113,9 @@ struct RecordingWriter::Impl {
   std::thread thread;
 
   /// A new, empty part file with the recording's schema. Throws RecordingError naming it.
-  [[nodiscard]] sql::Db create_part(const fs::path& p) const {
+  /// A new part file: the schema and its first metadata (format, part = `index`, next_part = "")
+  /// in one transaction, so that a part is never without them, even if a kill follows at once.
+  [[nodiscard]] sql::Db create_part(const fs::path& p, std::size_t index) const {
     if (fs::exists(p) || fs::exists(p.string() + "-wal")) {
       throw RecordingError(p.string() +
                            " already exists: choose another name (a recording is "
@@ -130,11 +132,17 @@ struct RecordingWriter::Impl {
       d.exec("PRAGMA journal_mode=WAL");
       d.exec(options.durable ? "PRAGMA synchronous=FULL" : "PRAGMA synchronous=NORMAL");
       d.exec(
+          "BEGIN;"
           "CREATE TABLE metadata(key TEXT PRIMARY KEY, value TEXT);"
           "CREATE TABLE topics(table_name TEXT PRIMARY KEY, robot TEXT, topic TEXT, type TEXT, "
           "qos TEXT, fields TEXT, samples INTEGER, seq_gaps INTEGER, out_of_order INTEGER);"
           "CREATE TABLE gaps(table_name TEXT, after_seq INTEGER, next_seq INTEGER, "
-          "missing INTEGER, recv_ns INTEGER);");
+          "missing INTEGER, recv_ns INTEGER);"
+          "INSERT INTO metadata VALUES ('format', 'wmr-recording/1'), ('next_part', ''), "
+          "('part', '" +
+          std::to_string(index) +
+          "');"
+          "COMMIT;");
       return d;
     } catch (...) {  // a half-made part of ours (not someone's file: that was refused above)
       std::error_code gone;
@@ -161,11 +169,37 @@ struct RecordingWriter::Impl {
       fs::path candidate =
           has_key ? chain.back().parent_path() / next : part_path(path, chain.size());
       if ((has_key && next.empty()) || (!has_key && !fs::exists(candidate))) {
-        // The last part: it names the new one (its end_time stays empty if it was killed).
-        const fs::path fresh = part_path(path, chain.size());
+        // The last part. Only this run's recording is continued (the same run_id; without
+        // one, a part that did not end cleanly): another run's is never appended to.
+        std::string theirs;
+        {
+          sql::Db first(chain.front(), SQLITE_OPEN_READONLY);
+          sql::Stmt id(first, "SELECT value FROM metadata WHERE key = 'run_id'");
+          if (id.step()) theirs = id.text(0);
+        }
+        if (!options.run_id.empty() || !theirs.empty()) {
+          if (theirs != options.run_id) {
+            throw RecordingError(path.string() + " is the recording of run '" + theirs +
+                                 "', not of this run '" + options.run_id +
+                                 "': not continued (choose another --out)");
+          }
+        } else {
+          sql::Stmt end(d, "SELECT value FROM metadata WHERE key = 'end_time'");
+          if (end.step() && !end.text(0).empty()) {
+            throw RecordingError(chain.back().string() + " ended cleanly at " + end.text(0) +
+                                 ": it is another run's recording, not continued (choose "
+                                 "another --out)");
+          }
+        }
+        // It names the new one: the next free name (a stray file is skipped, never touched).
+        std::size_t index = chain.size();
+        while (fs::exists(part_path(path, index)) ||
+               fs::exists(part_path(path, index).string() + "-wal"))
+          ++index;
+        const fs::path fresh = part_path(path, index);
+        sql::Db nd = create_part(fresh, chain.size());
         sql::Stmt link(d, "INSERT OR REPLACE INTO metadata VALUES ('next_part', ?)");
         link.bind(1, fresh.filename().string());
-        sql::Db nd = create_part(fresh);
         link.step();
         part = chain.size();
         parts = chain;
@@ -275,6 +309,10 @@ struct RecordingWriter::Impl {
     retry = {};
     b.append(take());
     if (b.empty()) return {};
+    {
+      std::lock_guard lock(mutex);
+      held = b.rows.size();  // in memory until committed: append() bounds the queue with it
+    }
     if (may_split && !b.rows.empty() && !split_given_up && part_is_full()) split(b);
     const auto t0 = SteadyClock::now();
     try {
@@ -319,7 +357,7 @@ struct RecordingWriter::Impl {
     const fs::path next = part_path(path, part + 1);
     sql::Db d;
     try {
-      d = create_part(next);
+      d = create_part(next, part + 1);
     } catch (const std::exception& e) {
       split_given_up = true;
       note_error(std::string(e.what()) + ": no more parts, the recording goes on in " +
@@ -332,9 +370,23 @@ struct RecordingWriter::Impl {
     }
     try {
       finish_part();
-    } catch (const std::exception& e) {  // what it committed stays; only its end_time is missing
+    } catch (const std::exception& e) {
+      // Not linked (the transaction with next_part failed): the new part is dropped, splitting
+      // is given up, the recording goes on here.
       abandon_transaction();
-      note_error(std::string(e.what()) + " (finishing " + parts.back().string() + ")");
+      d = sql::Db();
+      std::error_code gone;
+      for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(next.string() + suffix, gone);
+      {
+        std::lock_guard lock(mutex);
+        metadata["next_part"] = "";
+        metadata_dirty = true;
+      }
+      split_given_up = true;
+      note_error(std::string(e.what()) + " (linking " + next.string() + " after " +
+                 parts.back().string() + "): no more parts, the recording goes on in " +
+                 parts.back().string());
+      return;
     }
     ++part;
     switch_to(std::move(d), next);
@@ -350,11 +402,14 @@ struct RecordingWriter::Impl {
   void write(const Batch& b) {
     db.exec("BEGIN");
     std::vector<TopicCounters> added;
+    std::vector<std::pair<std::size_t, TopicSpec>> creating;
     {
       std::lock_guard lock(mutex);
-      for (std::size_t i : b.created) create_table(i, topics[i].spec);
+      for (std::size_t i : b.created) creating.emplace_back(i, topics[i].spec);
       added.resize(topics.size());  // add_topic() may grow `topics` once the lock is released
     }
+    // Outside the lock: a locked file makes these wait, and append() must not.
+    for (const auto& [i, spec] : creating) create_table(i, spec);
     for (const auto& r : b.rows) {
       sql::Stmt& st = *inserts.at(r.topic);
       st.bind(1, r.recv_ns);
@@ -434,7 +489,8 @@ struct RecordingWriter::Impl {
     return false;
   }
 
-  /// end_time, then the WAL into the file. Caller holds db_mutex.
+  /// end_time and next_part (throws if they are not committed), then the WAL into the file (a
+  /// failure there is only noted: the part is readable with its WAL). Caller holds db_mutex.
   void finish_part() {
     Batch b;
     {
@@ -445,7 +501,11 @@ struct RecordingWriter::Impl {
       metadata["end_time"] = "";
     }
     write(b);
-    db.exec("PRAGMA wal_checkpoint(TRUNCATE)");
+    try {
+      db.exec("PRAGMA wal_checkpoint(TRUNCATE)");
+    } catch (const std::exception& e) {
+      note_error(e.what());
+    }
   }
 
   /// Commits every `commit_period_s` at a fixed rate (a late commit does not delay the next).
@@ -479,6 +539,7 @@ RecordingWriter::RecordingWriter(fs::path path, std::map<std::string, std::strin
   impl_->metadata["format"] = "wmr-recording/1";
   if (impl_->metadata.count("start_time") == 0) impl_->metadata["start_time"] = utc_now();
   impl_->metadata["end_time"] = "";
+  if (!options.run_id.empty()) impl_->metadata["run_id"] = options.run_id;
   {
     std::lock_guard db_lock(impl_->db_mutex);
     if (options.continue_existing && fs::exists(impl_->path)) {
@@ -487,7 +548,7 @@ RecordingWriter::RecordingWriter(fs::path path, std::map<std::string, std::strin
       impl_->thread = std::thread([this] { impl_->run(); });
       return;
     }
-    impl_->switch_to(impl_->create_part(impl_->path), impl_->path);
+    impl_->switch_to(impl_->create_part(impl_->path, 0), impl_->path);
     if (auto error = impl_->commit(); !error.empty()) throw RecordingError(error);
   }
   impl_->thread = std::thread([this] { impl_->run(); });

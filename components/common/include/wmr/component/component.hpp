@@ -138,6 +138,14 @@ struct Context {
   void report_write_failure(std::string_view topic, bus::WriteResult r) const;
 };
 
+/// A handler for Reader::on_event that says when the writers of `topic` stop (docs/RELIABILITY.md,
+/// "Who notices"): a writer no longer alive (a lease-based topic: the process ended, or stopped
+/// answering for its lease) and one alive again, and a deadline missed (a per-period radio topic:
+/// nothing for its deadline; then at most one line every 5 s with the count). `meaning`: what it
+/// means for this component ("the wheels stop by the watchdog"). Info lines: a clean end of the
+/// writer looks the same to DDS.
+bus::EventHandler writer_watch(const Context& ctx, std::string topic, std::string meaning);
+
 /// The participant of `options` (bus::make_participant with its loopback default).
 /// @throws what bus::make_participant throws.
 std::shared_ptr<bus::Participant> make_participant(const CommonOptions& options,

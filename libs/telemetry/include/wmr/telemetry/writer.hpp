@@ -57,8 +57,10 @@ struct WriterOptions {
   /// Samples held in memory while commits fail; past it new samples are dropped and counted.
   std::size_t max_pending = 1'000'000;
   /// An existing recording at the path is continued, not refused: a new part is linked after its
-  /// last one (a recorder started again after it died, docs/RELIABILITY.md).
+  /// last one (a recorder started again after it died, docs/RELIABILITY.md). Only the same run's:
+  /// its metadata `run_id` equals `run_id` (given), or else it did not end cleanly.
   bool continue_existing = false;
+  std::string run_id;  ///< this run's id (the launcher's WMR_RUN_ID), written as `run_id`
   /// @throws std::invalid_argument naming the bad value.
   void validate() const;
 };

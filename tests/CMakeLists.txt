@@ -3,7 +3,7 @@
 # Scripts in system/; each test has its own DDS domain id: wmr-run picks a free one in 150..199,
 # wmr-bench-realtime in 140..149; fixed ones are 200..231 (200-202: WMR_SYSTEM_DOMAIN, counted up;
 # 203, 206, 210: topic; 204-205: doctor; 207-209: bridge; 212-217: netns; 218-223: security;
-# 224-228: serial_realtime; 232-239: faults (docs/RELIABILITY.md);
+# 224-228: serial_realtime; 230: the recorder SIGKILL test (docs/RELIABILITY.md);
 # components/lockstep_check has 120..129,
 # components/robot 130..139 (130 refusals, 131 swap, 132 the bench_realtime smoke of tools/bench,
 # 133 free for hand runs), libs/bus 1..109); each test removes the Fast DDS
@@ -129,11 +129,11 @@ set_tests_properties(system.recording.complete_export_replay PROPERTIES LABELS "
 math(EXPR WMR_SYSTEM_DOMAIN "${WMR_SYSTEM_DOMAIN} + 1")
 
 # The recorder under faults (docs/RELIABILITY.md): SIGKILLed three times during a real-time run,
-# it lost nothing older than one commit period (domain 232); recording onto a full disk (a tmpfs
+# it lost nothing older than one commit period (domain 230); recording onto a full disk (a tmpfs
 # of 768 KiB in a mount namespace; root, else skipped) during a lockstep run, it names the file,
 # the run still ends, wmr-run exits 4 and what was committed is readable.
 add_test(NAME system.recorder.sigkill_bound
-         COMMAND ${WMR_SYS}/recorder_faults.sh ${WMR_BIN} 232 kill
+         COMMAND ${WMR_SYS}/recorder_faults.sh ${WMR_BIN} 230 kill
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME system.recorder.disk_full
          COMMAND ${WMR_SYS}/recorder_faults.sh ${WMR_BIN} 0 full

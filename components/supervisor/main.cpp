@@ -145,18 +145,22 @@ int supervise(wmr::component::Context& ctx, Options& o) {
     }
   };
 
-  if (ctx.options.restart != 0) {
-    // Started again by the launcher (docs/RELIABILITY.md): where the sequence was died with the
-    // last supervisor. It does not guess: the robot is stopped now (an idle task in force from
-    // period 0) and the run ends, failed; run the task again to go on.
+  // Stops the robot now: an idle task in force from period 0.
+  auto stop_now = [&] {
     wmr::component::TaskHeader h;
     h.robot = ctx.options.robot;
     h.task_id = o.task_id;
     h.step = seq.steps_total();
     h.steps_total = seq.steps_total();
     h.start_period = 0;
-    (void)tasks.wait_for_match(1, std::chrono::seconds(5));  // the controller, at least
     (void)tasks.write(wmr::component::idle_task(h));
+  };
+  if (ctx.options.restart != 0) {
+    // Started again by the launcher (docs/RELIABILITY.md): where the sequence was died with the
+    // last supervisor. It does not guess: the robot is stopped now and the run ends, failed;
+    // run the task again to go on.
+    (void)tasks.wait_for_match(1, std::chrono::seconds(5));  // the controller, at least
+    stop_now();
     ctx.log->error(
         "restart {}: the sequence of task '{}' was interrupted with the previous "
         "supervisor: the robot is stopped (idle task); run the task again to go on",
@@ -238,15 +242,8 @@ int supervise(wmr::component::Context& ctx, Options& o) {
       std::this_thread::sleep_for(std::chrono::duration<double>(o.end_delay_s));
   }
   if (!seq.done()) {
-    // Interrupted, out of time or stopped: stop the robot now (an idle task in force from
-    // period 0).
-    wmr::component::TaskHeader h;
-    h.robot = ctx.options.robot;
-    h.task_id = o.task_id;
-    h.step = seq.steps_total();
-    h.steps_total = seq.steps_total();
-    h.start_period = 0;
-    (void)tasks.write(wmr::component::idle_task(h));
+    // Interrupted, out of time or stopped: stop the robot now.
+    stop_now();
     ctx.log->error("task '{}' {} during {} after {} s", plan.name,
                    estopped    ? "FAILED: " + estop.status()
                    : timed_out ? std::string("timed out (--wall-timeout-s)")

@@ -15,6 +15,18 @@ namespace {
 using sim::RunConfig;
 using Setter = std::function<void(RunConfig&, double)>;
 
+/// Bursty loss on both links (Gilbert–Elliott, every frame lost in the bad state): sets one of
+/// its two per-frame transition chances.
+void set_burst(RunConfig& c, double link::RadioLinkConfig::*field, double v) {
+  for (auto* l : {&c.uplink, &c.downlink}) {
+    if (!*l) continue;
+    (*l)->loss = link::LossModel::kGilbertElliott;
+    (**l).*field = v;
+    (*l)->loss_in_good = 0.0;
+    (*l)->loss_in_bad = 1.0;
+  }
+}
+
 bool as_bool(double v) {
   return v != 0.0;
 }
@@ -66,23 +78,9 @@ const std::map<std::string, Setter>& setters() {
       // Bursty loss (Gilbert–Elliott, every frame lost in the bad state): per-frame chances to
       // enter and to leave a burst (mean loss p_gb / (p_gb + p_bg), mean burst 1 / p_bg frames).
       {"radio.p_good_to_bad",
-       [](RunConfig& c, double v) {
-         if (c.uplink) {
-           c.uplink->loss = c.downlink->loss = link::LossModel::kGilbertElliott;
-           c.uplink->p_good_to_bad = c.downlink->p_good_to_bad = v;
-           c.uplink->loss_in_good = c.downlink->loss_in_good = 0.0;
-           c.uplink->loss_in_bad = c.downlink->loss_in_bad = 1.0;
-         }
-       }},
+       [](RunConfig& c, double v) { set_burst(c, &link::RadioLinkConfig::p_good_to_bad, v); }},
       {"radio.p_bad_to_good",
-       [](RunConfig& c, double v) {
-         if (c.uplink) {
-           c.uplink->loss = c.downlink->loss = link::LossModel::kGilbertElliott;
-           c.uplink->p_bad_to_good = c.downlink->p_bad_to_good = v;
-           c.uplink->loss_in_good = c.downlink->loss_in_good = 0.0;
-           c.uplink->loss_in_bad = c.downlink->loss_in_bad = 1.0;
-         }
-       }},
+       [](RunConfig& c, double v) { set_burst(c, &link::RadioLinkConfig::p_bad_to_good, v); }},
       {"radio.bit_rate_bps",
        [](RunConfig& c, double v) {
          if (c.uplink) c.uplink->bit_rate_bps = c.downlink->bit_rate_bps = v;

@@ -23,8 +23,6 @@ using component::Context;
 using std::chrono::steady_clock;
 
 constexpr auto kPoll = std::chrono::milliseconds(20);
-/// A reference older than this many periods is stale (the robot's watchdog_periods).
-constexpr std::uint32_t kReferenceStalePeriods = 3;
 
 /// Why a wait ended.
 enum class Wait { kOk, kStop, kTimeout };
@@ -339,7 +337,7 @@ class RobotServer {
           executor_.start(component::to_plan_step(t), k, last_pose_, last_velocity_);
           current_ = t;
           running_ = true;
-          reference_k_ = k;   // a new step: stale only after kReferenceStalePeriods without one
+          reference_k_ = k;   // a new step: stale only after watchdog_periods without one
           reference.reset();  // the previous step's is not this one's
           ++steps_started_;
         } catch (const std::invalid_argument& e) {
@@ -380,11 +378,11 @@ class RobotServer {
         send_zero(*pose_k_);
         continue;
       }
-      // Tracking: the planner's reference of this period. More than kReferenceStalePeriods old
+      // Tracking: the planner's reference of this period. More than watchdog_periods old
       // (the planner died, or its samples stopped), the step's own trajectory gives it instead
       // (the same trajectory: docs/RELIABILITY.md), not a frozen reference to chase.
       if (current_.kind == bus::TaskKind::kTrack && reference_k_ &&
-          *pose_k_ > *reference_k_ + kReferenceStalePeriods) {
+          *pose_k_ > *reference_k_ + static_cast<std::uint32_t>(ctx_.run_config.watchdog_periods)) {
         if (!own_reference_) {
           ctx_.log->warn(
               "{}: no reference from the planner since period {}: the step's own "

@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -49,18 +48,6 @@ OdometryState parse_state(const std::string& text, const std::string& what) {
 }
 
 namespace {
-
-/// Replaces `path` with `s` (a crash leaves the old file or the new one, never half of one).
-void save_state(const std::string& path, const OdometryState& s) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    f << to_text(s);
-    if (!f.flush()) return;  // a full disk: the previous state stays, the run goes on
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-}
 
 std::optional<OdometryState> load_state(const component::Context& ctx, const OdometryOptions& o) {
   if (ctx.options.restart == 0 || ctx.options.mode != component::Mode::kRealtime) {
@@ -176,7 +163,10 @@ int run(component::Context& ctx, const OdometryOptions& options) {
       ++samples;
       ctx.write(pose, component::to_pose_message(ctx.options.robot, m.seq, m.stamp_ns,
                                                  odometry.pose(), odometry.velocity()));
-      if (!options.state_file.empty()) save_state(options.state_file, {last, odometry.pose()});
+      // A full disk: the previous state stays, the run goes on.
+      if (!options.state_file.empty()) {
+        (void)component::replace_file(options.state_file, to_text({last, odometry.pose()}));
+      }
     }
   }
   const Pose2& p = odometry.pose();

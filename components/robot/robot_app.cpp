@@ -6,8 +6,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
@@ -214,7 +212,6 @@ class RobotApp {
     watchdog_seen_ = stops;
     if (stopping == watchdog_active_) return;
     watchdog_active_ = stopping;
-    const std::int64_t wall = period_wall_ns_;
     if (stopping) {
       ctx_.log->warn("period {}: no valid command for {} periods: wheels stopped (watchdog)", k,
                      core_.config().guard.watchdog_periods);
@@ -222,7 +219,8 @@ class RobotApp {
       ctx_.log->info("period {}: commands again: the watchdog let go", k);
     }
     if (watchdog_events_.size() >= 100) watchdog_events_.erase(watchdog_events_.begin());
-    watchdog_events_.push_back({{"stopped", stopping}, {"period", k}, {"wall_ns", wall}});
+    watchdog_events_.push_back(
+        {{"stopped", stopping}, {"period", k}, {"wall_ns", period_wall_ns_}});
   }
 
   /// robot_status about once a second and at every change of the link's state, which is also
@@ -454,8 +452,9 @@ class RobotApp {
           core_.receive_command(cmd.seq, component::wheels_of(cmd), driver_now().value_or(sent_at));
           if (cmd.seq == r.period && r.delivered_at_s && !answered) {
             answered = true;
-            latency_us_.add(to_us(steady_clock::now() - sensed_at_));
-            window_latency_us_.add(to_us(steady_clock::now() - sensed_at_));
+            const double latency = to_us(steady_clock::now() - sensed_at_);
+            latency_us_.add(latency);
+            window_latency_us_.add(latency);
             // Split by the command's source timestamp (CLOCK_REALTIME of the writer, this host):
             // encoders{k} written → wheel_cmd{k} written (odometry, controller and two hops),
             // and the last hop.
@@ -565,19 +564,11 @@ class RobotApp {
         j["window"] = {{"sense_to_actuate_us", summary_us(window_latency_us_)}};
       }
     }
-    // Replaced whole (write, then rename): a reader never sees half a report.
-    const std::string tmp = options_.report_file + ".tmp";
-    {
-      std::ofstream f(tmp);
-      f << j.dump(2) << "\n";
-      if (!f.flush()) {
-        ctx_.log->error("--report {}: cannot write", tmp);
-        return;
-      }
+    // Replaced whole: a reader never sees half a report.
+    if (const std::string error = component::replace_file(options_.report_file, j.dump(2) + "\n");
+        !error.empty()) {
+      ctx_.log->error("--report {}", error);
     }
-    std::error_code ec;
-    std::filesystem::rename(tmp, options_.report_file, ec);
-    if (ec) ctx_.log->error("--report {}: {}", options_.report_file, ec.message());
   }
 
   Context& ctx_;

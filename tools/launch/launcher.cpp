@@ -168,8 +168,8 @@ struct Child {
   std::string name;
   std::string netns_path;  ///< /run/netns/NAME to enter before exec; empty: this one
   bool service = false;    ///< the discovery server: stopped when the others have ended
-  int restarts = 0;        ///< a service is started again when it dies, 10 times at most
-  RestartPolicy restart;   ///< of a component (RestartPolicy::kOnFailure: started again)
+  int restarts = 0;        ///< times it was started again (its RestartPolicy)
+  RestartPolicy restart;   ///< its policy (the discovery server: 10 tries, at once)
   std::optional<Clock::time_point> restart_at;  ///< a restart is due then
   std::string exe;
   std::vector<std::string> argv;
@@ -378,6 +378,9 @@ std::vector<ComponentSpec> components_to_run(const Deployment& d, const LaunchOp
     s.args = {"-i", "0", "-x", "${WMR_DISCOVERY_SERVER_XML}"};
     s.participant = false;
     s.ok_exit = {0, 1};
+    // It serves the whole deployment: started again at once whenever it ends while others run
+    // (the components already matched keep talking meanwhile; docs/DEPLOYMENT.md).
+    s.restart = {RestartPolicy::Mode::kOnFailure, 10, 0.0, 0.0};
     out.push_back(std::move(s));
   }
   for (const auto& c : d.components) {
@@ -649,19 +652,11 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
       if (c.fd >= 0) drain(c, o, width);
       emit(o, width, "launch", c.name + " " + describe_status(status));
       if (stopping) continue;
-      if (c.service && ++c.restarts <= 10) {
-        // The discovery server serves the whole deployment: started again at once (the
-        // components already matched keep talking meanwhile; docs/DEPLOYMENT.md).
-        if (c.fd >= 0) ::close(c.fd);
-        c.fd = -1;
-        c.partial.clear();
-        emit(o, width, "launch", "restarting " + c.name);
-        spawn(c);
-        continue;
-      }
-      // A death (a signal; for any but exit_with also an exit code not in ok_exit) under a
-      // restart policy: started again after its backoff, the others keep running.
-      const bool died = WIFSIGNALED(status) || (!c.exit_with && failed(status, c.ok_exit));
+      // A death (a signal; for any but exit_with also an exit code not in ok_exit; for the
+      // discovery server any end) under a restart policy: started again after its backoff, the
+      // others keep running.
+      const bool died =
+          c.service || WIFSIGNALED(status) || (!c.exit_with && failed(status, c.ok_exit));
       if (died && c.restart.mode == RestartPolicy::Mode::kOnFailure &&
           c.restarts < c.restart.max_tries) {
         if (WIFSIGNALED(status)) {

@@ -226,15 +226,6 @@ int run(Options& o) {
     std::cerr << "wmr run: " << e.what() << "\n";
     return 2;
   }
-  for (const auto& r : o.restart) {
-    static const std::vector<std::string> kNames{"robot",      "odometry",   "planner",
-                                                 "controller", "supervisor", "recorder"};
-    if (std::find(kNames.begin(), kNames.end(), r) == kNames.end()) {
-      std::cerr << "wmr run: --restart '" << r
-                << "': expected robot, odometry, planner, controller, supervisor or recorder\n";
-      return 2;
-    }
-  }
   if (!o.board_args.empty() && o.driver != "serial") {
     std::cerr << "wmr run: --board-arg " << o.board_args.front()
               << ": only with --driver serial (it is an option of wmr-board)\n";
@@ -304,6 +295,16 @@ int run(Options& o) {
   }
 
   const auto d = make_deployment(o, plan, config, recording, rec_dir);
+  for (const auto& r : o.restart) {
+    if (std::none_of(d.components.begin(), d.components.end(),
+                     [&](const auto& c) { return c.name == r; })) {
+      std::string names;
+      for (const auto& c : d.components) names += (names.empty() ? "" : ", ") + c.name;
+      std::cerr << "wmr run: --restart '" << r << "': no such component; expected one of: " << names
+                << "\n";
+      return 2;
+    }
+  }
   // --hosts netns: a namespace per host, removed on every way out of this function.
   std::optional<wmr::launch::NetnsSet> netns;
   if (o.hosts == "netns") {

@@ -9,7 +9,10 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -212,12 +215,23 @@ void Context::report_write_failure(std::string_view topic, bus::WriteResult r) c
       topic, bus::to_string(r));
 }
 
+std::string replace_file(const std::string& path, std::string_view text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::trunc);
+    f << text;
+    if (!f.flush()) return tmp + ": cannot write (disk full?)";
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  return ec ? path + ": " + ec.message() : std::string();
+}
+
 bus::EventHandler writer_watch(const Context& ctx, std::string topic, std::string meaning) {
   struct State {
     std::mutex mutex;
     bool lost = false;
-    std::uint32_t deadlines_said = 0;
-    std::chrono::steady_clock::time_point said_at{};
+    std::optional<std::chrono::steady_clock::time_point> said_at;  ///< the last deadline line
   };
   auto state = std::make_shared<State>();
   return [log = ctx.log, topic = std::move(topic), meaning = std::move(meaning),
@@ -236,10 +250,9 @@ bus::EventHandler writer_watch(const Context& ctx, std::string topic, std::strin
       }
     } else if (e.kind == bus::EventKind::kDeadlineMissed) {
       const auto now = std::chrono::steady_clock::now();
-      if (state->deadlines_said == 0 || now - state->said_at >= std::chrono::seconds(5)) {
+      if (!state->said_at || now - *state->said_at >= std::chrono::seconds(5)) {
         log->info("{}: nothing within its deadline ({} missed so far){}{}", topic, e.total,
                   meaning.empty() ? "" : ": ", meaning);
-        state->deadlines_said = e.total;
         state->said_at = now;
       }
     }

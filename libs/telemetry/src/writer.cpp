@@ -112,7 +112,6 @@ struct RecordingWriter::Impl {
   bool stop = false;
   std::thread thread;
 
-  /// A new, empty part file with the recording's schema. Throws RecordingError naming it.
   /// A new part file: the schema and its first metadata (format, part = `index`, next_part = "")
   /// in one transaction, so that a part is never without them, even if a kill follows at once.
   [[nodiscard]] sql::Db create_part(const fs::path& p, std::size_t index) const {
@@ -145,14 +144,21 @@ struct RecordingWriter::Impl {
           "COMMIT;");
       return d;
     } catch (...) {  // a half-made part of ours (not someone's file: that was refused above)
-      std::error_code gone;
-      for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(p.string() + suffix, gone);
+      remove_part_files(p);
       throw;
     }
   }
 
+  /// A part of ours that is not used after all: the file, its WAL and its index.
+  static void remove_part_files(const fs::path& p) noexcept {
+    std::error_code gone;
+    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(p.string() + suffix, gone);
+  }
+
   /// `path` exists (a recorder started again): its chain of parts is followed to the last one,
   /// which gets `next_part` = a new part, made the current one.
+  /// (Not through Recording::open: that runs quick_check on every part, a read of the whole
+  /// recording, where this needs only each part's metadata.)
   void continue_after_last_part() {
     std::vector<fs::path> chain{path};
     for (;;) {
@@ -322,10 +328,9 @@ struct RecordingWriter::Impl {
       const std::string what = std::string(e.what()) + " (" + std::to_string(b.rows.size()) +
                                " samples held, tried again every " +
                                nlohmann::json(options.commit_period_s).dump() + " s)";
-      retry = std::move(b);
+      retry = std::move(b);  // `held` counts it already
       {
         std::lock_guard lock(mutex);
-        held = retry.rows.size();
         health.failing = true;
       }
       note_error(what);
@@ -375,8 +380,7 @@ struct RecordingWriter::Impl {
       // is given up, the recording goes on here.
       abandon_transaction();
       d = sql::Db();
-      std::error_code gone;
-      for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(next.string() + suffix, gone);
+      remove_part_files(next);
       {
         std::lock_guard lock(mutex);
         metadata["next_part"] = "";
@@ -390,13 +394,8 @@ struct RecordingWriter::Impl {
     }
     ++part;
     switch_to(std::move(d), next);
-    Batch fresh = take();  // every table and the metadata again, and what came meanwhile
-    b.rows.insert(b.rows.end(), std::make_move_iterator(fresh.rows.begin()),
-                  std::make_move_iterator(fresh.rows.end()));
-    b.gaps.insert(b.gaps.end(), fresh.gaps.begin(), fresh.gaps.end());
-    b.created = std::move(fresh.created);
-    b.meta = std::move(fresh.meta);
-    b.meta_dirty = true;
+    b.created.clear();  // those tables are in the old part: the new one gets every table
+    b.append(take());   // every table and the metadata again, and what came meanwhile
   }
 
   void write(const Batch& b) {

@@ -146,6 +146,11 @@ struct Context {
 /// writer looks the same to DDS.
 bus::EventHandler writer_watch(const Context& ctx, std::string topic, std::string meaning);
 
+/// Replaces the file `path` with `text` whole (written beside it, then renamed over it): a reader
+/// or a crash sees the old file or the new one, never half of one. Returns the error (naming the
+/// file), empty when done; on an error the old file stays.
+std::string replace_file(const std::string& path, std::string_view text);
+
 /// The participant of `options` (bus::make_participant with its loopback default).
 /// @throws what bus::make_participant throws.
 std::shared_ptr<bus::Participant> make_participant(const CommonOptions& options,

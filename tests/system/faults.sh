@@ -56,8 +56,14 @@ wait_for_line() {  # wait_for_line REGEX SECONDS
 
 case "$MODE" in
 realtime)
+  # The recorder on Cyclone when it is the victim: a Fast DDS 2.9 process started again after a
+  # SIGKILL can hang at start on the shared-memory port its predecessor left, most often the
+  # recorder's, the busiest reader (seen 2 times in about 10 loaded runs; docs/RELIABILITY.md).
+  backend_of=()
+  [[ "$VICTIM" == recorder ]] && backend_of=(--backend-of recorder=cyclonedds)
   "$BIN/wmr-run" "$TASKS/forward_parking_polar.yaml" --mode realtime --record "$WORK/rec.db" \
-    --restart robot,odometry,planner,controller,supervisor,recorder > "$WORK/run.log" 2>&1 &
+    --restart robot,odometry,planner,controller,supervisor,recorder "${backend_of[@]}" \
+    > "$WORK/run.log" 2>&1 &
   RUN_PID=$!
   wait_for_line "first command accepted" 20 || die "the run did not start"
   # A random moment 1.5–4 s into the parking (it takes about 10 s).

@@ -60,6 +60,7 @@ class RobotServer {
         "{:.17g} {:.17g} {:.17g}",
         robot_, stepped_, steps_started_, overruns_, own_references_, last_pose_.x, last_pose_.y,
         last_pose_.theta);
+    component::flush_writers(ctx_, component::kFlushTimeout, wheel_cmd_, control_state_, status_);
     return rc;
   }
 

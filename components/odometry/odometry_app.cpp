@@ -174,6 +174,7 @@ int run(component::Context& ctx, const OdometryOptions& options) {
       "{} samples ({} refused) from {} encoder writer(s); final estimate {:.17g} "
       "{:.17g} {:.17g}",
       samples, odometry.rejected_samples(), writers_seen, p.x, p.y, p.theta);
+  component::flush_writers(ctx, component::kFlushTimeout, pose);
   return 0;
 }
 

@@ -108,6 +108,7 @@ int run(component::Context& ctx) {
     }
   }
   ctx.log->info("{} references published", count);
+  component::flush_writers(ctx, component::kFlushTimeout, reference);
   return 0;
 }
 

@@ -26,14 +26,14 @@
 // new part linked after the last one (docs/RELIABILITY.md).
 //
 // Lockstep: the clock readers are created last, once every other reader has matched a writer
-// (or --match-timeout-s passed) and --settle-s more has passed (so that the writers have matched
-// the readers too), so that a robot waiting for its clock readers starts only when the recorder
-// gets the other processes' samples from the first period on. Every per-period topic is then
-// reliable keep-all (Context::qos): the recording has every sample. robot_status is not waited
-// for (a robot that does not publish it must not hold the start back by --match-timeout-s; it is
-// transient local, so a reader matched late still gets the newest), and its samples do not keep
-// the drain going: it is not per period. The same for emergency_stop (state, latched: written
-// only when an operator raises or releases it).
+// (or --match-timeout-s passed), so that a robot waiting for its clock readers starts only when
+// the recorder knows every writer: what a writer sends before it learns of the reader comes with
+// its transient-local history when it does (no fixed wait, docs/COMPONENTS.md). Every per-period
+// topic is then reliable keep-all (Context::qos): the recording has every sample. robot_status is
+// not waited for (a robot that does not publish it must not hold the start back by
+// --match-timeout-s; it is transient local, so a reader matched late still gets the newest), and
+// its samples do not keep the drain going: it is not per period. The same for emergency_stop
+// (state, latched: written only when an operator raises or releases it).
 
 #include <spdlog/spdlog.h>
 
@@ -76,7 +76,6 @@ struct Options {
   double split_mb = 0.0;
   double split_s = 0.0;
   double match_timeout_s = 10.0;
-  double settle_s = 0.3;
   bool durable = false;
 };
 
@@ -304,13 +303,6 @@ int record(wmr::component::Context& ctx, const Options& o) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
   }
-  if (lockstep && o.settle_s > 0.0) {
-    // A reader that matched a writer is not yet known to that writer: the writer learns of it
-    // through its own discovery message a moment later, and what it sends before goes elsewhere.
-    // The robot starts when it sees the clock reader: give the other writers this long to see
-    // theirs first.
-    std::this_thread::sleep_for(std::chrono::duration<double>(o.settle_s));
-  }
   add_topics(true);
   ctx.log->info("recording {} topics into {}", recs.size(), out.parts().front().string());
 
@@ -407,10 +399,6 @@ int main(int argc, char** argv) {
         app.add_option("--deployment", o.deployment, "the deployment file (for the metadata)");
         app.add_flag("--durable", o.durable,
                      "synchronous=FULL: a committed sample survives a power cut (slower commits)");
-        app.add_option("--settle-s", o.settle_s,
-                       "lockstep: then wait this long before the clock reader (discovery)")
-            ->capture_default_str()
-            ->check(wmr::config::cli::seconds());
         app.add_option("--match-timeout-s", o.match_timeout_s,
                        "lockstep: wait this long for every topic's writer before the clock")
             ->capture_default_str()

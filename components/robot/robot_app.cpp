@@ -142,6 +142,7 @@ class RobotApp {
                      p.x, p.y, p.theta);
     }
     if (!options_.report_file.empty()) write_report(rc);
+    component::flush_writers(ctx_, component::kFlushTimeout, clock_, encoders_, truth_, status_);
     return rc;
   }
 

@@ -1,6 +1,6 @@
 // wmr-supervisor: runs a task file (docs/TASKS.md) over the bus (docs/COMPONENTS.md).
 //
-//   wmr-supervisor TASK_FILE [--task-id N] [--end-delay-s 0.2] [--linger-s 0.3]
+//   wmr-supervisor TASK_FILE [--task-id N] [--linger-s 0.3]
 //                  [--wall-timeout-s 0] [common options]
 //
 // With --expect (or $WMR_EXPECT, which the launcher sets), it first waits until every other
@@ -39,6 +39,9 @@
 
 namespace {
 
+/// How long an emergency stop waits for the robot's acknowledgement before the idle task.
+constexpr auto kEstopAckTimeout = std::chrono::seconds(2);
+
 namespace bus = wmr::bus;
 using SteadyClock = std::chrono::steady_clock;
 
@@ -47,7 +50,6 @@ struct Options {
   std::optional<wmr::task::Plan> plan;
   std::uint32_t task_id = 0;
   double linger_s = 0.3;
-  double end_delay_s = 0.2;
   double wall_timeout_s = 0.0;
   std::vector<std::string> expect;  ///< --expect / $WMR_EXPECT: participants "component@host"
   double discovery_timeout_s = 30.0;
@@ -121,6 +123,8 @@ int supervise(wmr::component::Context& ctx, Options& o) {
                                                  "a step cannot end until the controller is back"));
   bus::Reader<bus::EmergencyStop> estops(*ctx.participant, ctx.topic(bus::topics::kEmergencyStop),
                                          ctx.qos(bus::topics::kEmergencyStop));
+  bus::Reader<bus::RobotStatus> robot_status(*ctx.participant, ctx.topic(bus::topics::kRobotStatus),
+                                             ctx.qos(bus::topics::kRobotStatus));
   wmr::component::EstopLatch estop;
   auto estop_engaged = [&] {
     bus::EmergencyStop m;
@@ -210,13 +214,9 @@ int supervise(wmr::component::Context& ctx, Options& o) {
         ctx.log->warn("{}{}", line, !seq.done() ? ": on_failure continue" : "");
       }
       if (next) {
-        if (next->kind != bus::TaskKind::kIdle) {
-          starts.push_back(next->start_period);
-        } else if (o.end_delay_s > 0.0) {
-          // The idle task ends the other processes: give the samples of the last period time to
-          // reach every reader (a recorder lagging behind) while their writers still exist.
-          std::this_thread::sleep_for(std::chrono::duration<double>(o.end_delay_s));
-        }
+        // The idle task ends the other processes; each waits for its last samples to be
+        // acknowledged before its writers go (component::flush_writers).
+        if (next->kind != bus::TaskKind::kIdle) starts.push_back(next->start_period);
         send(*next);
       }
     }
@@ -236,10 +236,22 @@ int supervise(wmr::component::Context& ctx, Options& o) {
     failed.state = bus::TaskState::kFailed;
     failed.message.assign_truncated(estop.status());
     (void)status_writer.write(failed);
-    // As at a normal end: the samples of the last periods reach every reader first (the robot
-    // is held at zero meanwhile).
-    if (o.end_delay_s > 0.0)
-      std::this_thread::sleep_for(std::chrono::duration<double>(o.end_delay_s));
+    // The run ends (the idle task below ends the robot's process) once the robot said that it
+    // obeys this very stop: its acknowledgement reaches whoever raised it before it goes.
+    const std::uint32_t stop_seq = estop.newest()->seq;
+    const auto ack_by = SteadyClock::now() + kEstopAckTimeout;
+    bool acked = false;
+    bus::RobotStatus rs;
+    while (!acked && SteadyClock::now() < ack_by && !wmr::component::stop_requested()) {
+      robot_status.wait(std::chrono::milliseconds(20));
+      while (robot_status.take(rs)) acked = acked || (rs.estop_engaged && rs.estop_seq == stop_seq);
+    }
+    if (acked) {
+      ctx.log->info("the robot acknowledged the emergency stop at period {}", rs.period);
+    } else {
+      ctx.log->warn("the robot did not acknowledge the emergency stop within {} s: stopping it",
+                    std::chrono::duration<double>(kEstopAckTimeout).count());
+    }
   }
   if (!seq.done()) {
     // Interrupted, out of time or stopped: stop the robot now.
@@ -290,10 +302,6 @@ int main(int argc, char** argv) {
         app.add_option("--linger-s", o.linger_s,
                        "after the last task, wait at most this long for every reader to "
                        "acknowledge it")
-            ->capture_default_str()
-            ->check(wmr::config::cli::seconds());
-        app.add_option("--end-delay-s", o.end_delay_s,
-                       "wait this long after the last step's end before the idle task")
             ->capture_default_str()
             ->check(wmr::config::cli::seconds());
         if (const char* env = std::getenv("WMR_EXPECT"); env != nullptr) {

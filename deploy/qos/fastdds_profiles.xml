@@ -78,6 +78,12 @@
           <announcement_period><sec>0</sec><nanosec>500000000</nanosec></announcement_period>
         </liveliness>
       </qos>
+      <times>
+        <!-- a reader acknowledges on a heartbeat: a writer's last value is known to be delivered
+             (component::flush_writers at a component's end) within 10 ms, not the default 3 s.
+             Sent only while a sample is unacknowledged. -->
+        <heartbeatPeriod><sec>0</sec><nanosec>10000000</nanosec></heartbeatPeriod>
+      </times>
     </data_writer>
 
     <!-- command: reliable, keep last 64, transient local: tasks and their status are never lost and a
@@ -163,9 +169,12 @@
           <kind>AUTOMATIC</kind>
           <lease_duration><sec>DURATION_INFINITY</sec><nanosec>DURATION_INFINITY</nanosec></lease_duration>
         </liveliness>
+        <!-- no data-sharing: the SHM transport was faster for the lockstep chain (the eight:
+             1.60 s against 1.74 s, docs/PERFORMANCE.md) -->
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod>
+        <heartbeatPeriod><sec>0</sec><nanosec>10000000</nanosec></heartbeatPeriod>
       </times>
     </data_writer>
 
@@ -340,6 +349,9 @@
           <kind>AUTOMATIC</kind>
           <lease_duration><sec>DURATION_INFINITY</sec><nanosec>DURATION_INFINITY</nanosec></lease_duration>
         </liveliness>
+        <!-- no data-sharing: the SHM transport was faster for the lockstep chain (the eight:
+             1.60 s against 1.74 s, docs/PERFORMANCE.md) -->
+        <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
     </data_reader>
 

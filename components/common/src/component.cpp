@@ -215,6 +215,14 @@ void Context::report_write_failure(std::string_view topic, bus::WriteResult r) c
       topic, bus::to_string(r));
 }
 
+void report_unacknowledged(const Context& ctx, std::string_view topic,
+                           std::chrono::nanoseconds timeout) {
+  ctx.log->warn(
+      "{}: not every reader acknowledged the last samples within {:.1f} s; a reader that lags "
+      "behind (the recorder) may miss them",
+      topic, std::chrono::duration<double>(timeout).count());
+}
+
 std::string replace_file(const std::string& path, std::string_view text) {
   const std::string tmp = path + ".tmp";
   {

@@ -9,6 +9,7 @@
 /// parse CLI → build config and participant → run(context) until stop_requested() or the end →
 /// destructors shut the bus down (no /dev/shm leftovers).
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -137,6 +138,34 @@ struct Context {
   }
   void report_write_failure(std::string_view topic, bus::WriteResult r) const;
 };
+
+/// flush_writers' log line.
+void report_unacknowledged(const Context& ctx, std::string_view topic,
+                           std::chrono::nanoseconds timeout);
+
+/// Waits, at most `timeout` in all, until every matched reliable reader has acknowledged every
+/// sample of `writers` (bus::Writer::wait_for_acks). A component calls it at its end, before its
+/// writers go: the last period's samples reach every reader (the recorder) while their writers
+/// still exist — the handshake that replaces a fixed delay (docs/COMPONENTS.md, "The end of a
+/// run"). A writer not acknowledged in time is logged with its topic. True when all were.
+template <class... W>
+bool flush_writers(const Context& ctx, std::chrono::nanoseconds timeout, W&... writers) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  bool all = true;
+  const auto one = [&](auto& w) {
+    const auto left =
+        std::max(std::chrono::nanoseconds(0), std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                                  deadline - std::chrono::steady_clock::now()));
+    if (!w.wait_for_acks(left)) {
+      report_unacknowledged(ctx, w.topic(), timeout);
+      all = false;
+    }
+  };
+  (one(writers), ...);
+  return all;
+}
+/// How long a component's end waits for flush_writers.
+inline constexpr std::chrono::seconds kFlushTimeout{2};
 
 /// A handler for Reader::on_event that says when the writers of `topic` stop (docs/RELIABILITY.md,
 /// "Who notices"): a writer no longer alive (a lease-based topic: the process ended, or stopped

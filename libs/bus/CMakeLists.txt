@@ -50,7 +50,7 @@ add_custom_command(
   VERBATIM)
 add_custom_target(wmr_msggen DEPENDS ${WMR_MSGGEN_DIR}/msggen.stamp)
 
-add_library(wmr_bus_common STATIC src/messages.cpp src/participant.cpp src/qos_yaml.cpp
+add_library(wmr_bus_common STATIC src/intra_process.cpp src/messages.cpp src/participant.cpp src/qos_yaml.cpp
                                   src/security.cpp
                                   ${WMR_MSGGEN_HEADER} ${WMR_MSGGEN_SCHEMAS})
 add_dependencies(wmr_bus_common wmr_msggen)

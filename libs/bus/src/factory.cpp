@@ -51,13 +51,15 @@ std::string resolve_backend(std::string_view requested) {
 std::shared_ptr<Participant> make_participant(const ParticipantOptions& options) {
   const std::string backend = resolve_backend(options.backend);
   const internal::ResolvedOptions resolved = internal::resolve_options(options, backend);
+  std::shared_ptr<Participant> p;
 #ifdef WMR_BUS_HAVE_FASTDDS
-  if (backend == "fastdds") return internal::make_fastdds_participant(resolved);
+  if (backend == "fastdds") p = internal::make_fastdds_participant(resolved);
 #endif
 #ifdef WMR_BUS_HAVE_CYCLONEDDS
-  if (backend == "cyclonedds") return internal::make_cyclonedds_participant(resolved);
+  if (backend == "cyclonedds") p = internal::make_cyclonedds_participant(resolved);
 #endif
-  throw std::logic_error("backend '" + backend + "' listed but not built");
+  if (!p) throw std::logic_error("backend '" + backend + "' listed but not built");
+  return options.intra_process ? internal::make_intra_process_participant(std::move(p)) : p;
 }
 
 }  // namespace wmr::bus

@@ -134,6 +134,19 @@ struct QosProfile {
   friend bool operator==(const QosProfile&, const QosProfile&) = default;
 };
 
+/// What a backend's participant says a profile of its QoS file means (the intra-process layer
+/// follows it for local delivery).
+class ProfileSource {
+ public:
+  virtual ~ProfileSource() = default;
+  /// @throws std::invalid_argument for an unknown profile (listing the known ones).
+  [[nodiscard]] virtual QosProfile endpoint_profile(const std::string& name, bool writer) const = 0;
+};
+
+/// The intra-process layer over `dds` (which must be a ProfileSource): ParticipantOptions::
+/// intra_process (intra_process.cpp).
+std::shared_ptr<Participant> make_intra_process_participant(std::shared_ptr<Participant> dds);
+
 /// One line per policy, for messages and tests.
 std::string describe(const QosProfile& p);
 

@@ -35,6 +35,9 @@ enum Domain : std::uint32_t {
   kSuiteAcks = 21,
   kSuiteRobotStatus = 22,
   kSuiteDiscoveredEndpoints = 23,
+  kSuiteIntraLocal = 24,
+  kSuiteIntraRemote = 25,
+  kSuiteIntraQos = 26,
   kSuiteLast = 39,
   // test_interop.cpp
   kInteropFastToCyclone = 81,

@@ -593,6 +593,93 @@ TEST(BusErrors, OversizedSequenceIsNotSent) {
   EXPECT_EQ(w.write(t), WriteResult::kOk);
 }
 
+// ---- within a process (ParticipantOptions::intra_process) ----
+
+std::shared_ptr<Participant> intra_participant(Domain d, const std::string& name) {
+  auto o = options(suite_domain(d));
+  o.name = name;
+  o.intra_process = true;
+  return make_participant(o);
+}
+
+TEST(BusIntraProcess, DeliversOnceWithoutDdsAndCountsLocalMatches) {
+  auto p = intra_participant(kSuiteIntraLocal, "composed");
+  Reader<Pose> reader(*p, "suite/pose", qos::kState);
+  Writer<Pose> writer(*p, "suite/pose", qos::kState);
+  // Matched at once, in this thread: no discovery between endpoints of one process.
+  EXPECT_EQ(writer.matched(), 1);
+  EXPECT_EQ(reader.matched(), 1);
+  const Pose sent = make_sample<Pose>(7);
+  ASSERT_EQ(writer.write(sent), WriteResult::kOk);
+  Pose got{};
+  SampleInfo info;
+  ASSERT_TRUE(reader.take(got, &info)) << "delivered within write(), before it returned";
+  EXPECT_EQ(differences(sent, got), std::vector<std::string>{});
+  EXPECT_GT(info.source_timestamp_ns, 0);
+  // The DDS copy of a local sample is never delivered a second time.
+  EXPECT_EQ(take_n(reader, 1, 300ms).size(), 0u);
+}
+
+TEST(BusIntraProcess, OtherParticipantsReadAndWriteThroughDds) {
+  auto composed = intra_participant(kSuiteIntraRemote, "composed");
+  auto other = participant(kSuiteIntraRemote, "other");
+  Writer<Pose> local_writer(*composed, "suite/pose", qos::kCommand);
+  Reader<Pose> local_reader(*composed, "suite/pose", qos::kCommand);
+  Reader<Pose> remote_reader(*other, "suite/pose", qos::kCommand);
+  Writer<Pose> remote_writer(*other, "suite/pose", qos::kCommand);
+  // Local 1 + remote 1 each way; the composed process's own DDS endpoints are not counted.
+  ASSERT_TRUE(local_writer.wait_for_match(2, 5s)) << local_writer.matched();
+  ASSERT_TRUE(local_reader.wait_for_match(2, 5s)) << local_reader.matched();
+  ASSERT_TRUE(remote_reader.wait_for_match(1, 5s));
+  ASSERT_TRUE(remote_writer.wait_for_match(1, 5s));
+  ASSERT_EQ(local_writer.write(make_sample<Pose>(1)), WriteResult::kOk);
+  ASSERT_EQ(remote_writer.write(make_sample<Pose>(2)), WriteResult::kOk);
+  const auto remote_got = take_n(remote_reader, 2, 2s);
+  const auto local_got = take_n(local_reader, 3, 1s);  // 2 expected: a third is a duplicate
+  ASSERT_EQ(remote_got.size(), 2u);
+  ASSERT_EQ(local_got.size(), 2u);
+  std::vector<std::uint32_t> seqs{local_got[0].seq, local_got[1].seq};
+  std::sort(seqs.begin(), seqs.end());
+  EXPECT_EQ(seqs, (std::vector<std::uint32_t>{make_sample<Pose>(1).seq, make_sample<Pose>(2).seq}));
+}
+
+TEST(BusIntraProcess, FollowsTheProfilesHistoryDurabilityAndReliability) {
+  auto p = intra_participant(kSuiteIntraQos, "composed");
+  // state = keep last 1 per instance, transient local: a late reader gets the newest of each
+  // robot, and only that.
+  Writer<Pose> writer(*p, "suite/pose", qos::kState);
+  Pose a = make_sample<Pose>(1);
+  a.robot = "alpha";
+  Pose b = make_sample<Pose>(2);
+  b.robot = "beta";
+  Pose a2 = make_sample<Pose>(3);
+  a2.robot = "alpha";
+  for (const Pose& m : {a, b, a2}) ASSERT_EQ(writer.write(m), WriteResult::kOk);
+  Reader<Pose> late(*p, "suite/pose", qos::kState);
+  const auto got = take_all(late);
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].seq, b.seq);
+  EXPECT_EQ(got[1].seq, a2.seq);
+  // A volatile reader gets no history; a reliable reader nothing of a best-effort writer (DDS's
+  // request/offer rule); the best-effort `monitor` reader everything.
+  Reader<Pose> volatile_reader(*p, "suite/pose", qos::kTelemetry);
+  EXPECT_TRUE(take_all(volatile_reader).empty());
+  Writer<WheelCommand> radio(*p, "suite/wheel_cmd", qos::kRadio);
+  Reader<WheelCommand> reliable(*p, "suite/wheel_cmd", qos::kCommand);
+  Reader<WheelCommand> monitor(*p, "suite/wheel_cmd", qos::kMonitor);
+  EXPECT_EQ(radio.matched(), 1) << "the monitor only";
+  ASSERT_EQ(radio.write(make_sample<WheelCommand>(1)), WriteResult::kOk);
+  EXPECT_TRUE(take_all(reliable).empty());
+  EXPECT_EQ(take_all(monitor).size(), 1u);
+  // An over-long sequence is refused before anyone gets it.
+  Writer<Task> tasks(*p, "suite/task", qos::kCommand);
+  Reader<Task> task_reader(*p, "suite/task", qos::kCommand);
+  Task t = make_sample<Task>(1);
+  t.params.resize(Task::kParamsMax + 1);
+  EXPECT_EQ(tasks.write(t), WriteResult::kInvalid);
+  EXPECT_TRUE(take_all(task_reader).empty());
+}
+
 // ---- lifetimes ----
 
 TEST(BusLifetime, WaitTimesOut) {

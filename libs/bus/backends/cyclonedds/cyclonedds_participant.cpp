@@ -142,7 +142,7 @@ dds_qos_t* make_qos(const internal::QosProfile& p) {
 
 namespace {
 
-class CycloneParticipant final : public Participant {
+class CycloneParticipant final : public Participant, public internal::ProfileSource {
  public:
   explicit CycloneParticipant(const internal::ResolvedOptions& o) : options_(o) {
     const std::string xml = internal::read_file(o.dds_profile_file, "DDS profile file");
@@ -215,6 +215,10 @@ class CycloneParticipant final : public Participant {
   std::unique_ptr<detail::WriterBackend> create_writer(const detail::EndpointSpec& spec) override;
   std::unique_ptr<detail::ReaderBackend> create_reader(const detail::EndpointSpec& spec) override;
 
+  [[nodiscard]] internal::QosProfile endpoint_profile(const std::string& name,
+                                                      bool /*writer*/) const override {
+    return profile(name);
+  }
   const internal::QosProfile& profile(const std::string& name) const {
     auto it = profiles_.find(name);
     if (it == profiles_.end()) internal::throw_unknown_profile(name, options_.qos_file, names_);
@@ -392,6 +396,7 @@ class CycloneWriter final : public detail::WriterBackend {
     }
     topic_ = participant_->acquire_topic<T>(spec.topic, &state_);
     dds_qos_t* qos = make_qos(profile);
+    if (spec.ignore_local) dds_qset_ignorelocal(qos, DDS_IGNORELOCAL_PARTICIPANT);
     dds_listener_t* l = dds_create_listener(this);
     dds_lset_publication_matched(l, &CycloneWriter::on_matched);
     dds_lset_offered_deadline_missed(l, &CycloneWriter::on_deadline);
@@ -476,6 +481,7 @@ class CycloneReader final : public detail::ReaderBackend {
     const internal::QosProfile& profile = participant_->profile(spec.qos_profile);
     topic_ = participant_->acquire_topic<T>(spec.topic, &state_);
     dds_qos_t* qos = make_qos(profile);
+    if (spec.ignore_local) dds_qset_ignorelocal(qos, DDS_IGNORELOCAL_PARTICIPANT);
     dds_listener_t* l = make_listener(false);
     reader_ = dds_create_reader(participant_->handle(), topic_, qos, l);
     dds_delete_listener(l);

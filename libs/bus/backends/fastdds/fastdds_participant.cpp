@@ -1,4 +1,5 @@
 // The Fast DDS backend: participant, typed writers and readers over the generated types.
+#include <fastdds/rtps/common/InstanceHandle.h>
 #include <fastdds/rtps/participant/ParticipantDiscoveryInfo.h>
 #include <fastdds/rtps/reader/ReaderDiscoveryInfo.h>
 #include <fastdds/rtps/writer/WriterDiscoveryInfo.h>
@@ -29,6 +30,7 @@ namespace wmr::bus {
 namespace fastdds {
 
 namespace dds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
 using eprosima::fastrtps::Duration_t;
 
 namespace {
@@ -75,7 +77,9 @@ void add_security_properties(const SecurityFiles& f, dds::DomainParticipantQos& 
   set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
 }
 
-class FastParticipant final : public Participant, private dds::DomainParticipantListener {
+class FastParticipant final : public Participant,
+                              public internal::ProfileSource,
+                              private dds::DomainParticipantListener {
  public:
   FastParticipant(const internal::ResolvedOptions& o, const ParticipantQosHook& hook)
       : options_(o) {
@@ -193,6 +197,16 @@ class FastParticipant final : public Participant, private dds::DomainParticipant
     }
   }
 
+  [[nodiscard]] internal::QosProfile endpoint_profile(const std::string& name,
+                                                      bool writer) const override {
+    return writer ? to_profile(name, writer_qos(name)) : to_profile(name, reader_qos(name));
+  }
+  /// Whether `handle` (of a matched endpoint or a sample's writer) is of this participant.
+  [[nodiscard]] bool is_local(const rtps::InstanceHandle_t& handle) const {
+    rtps::GUID_t guid;
+    rtps::iHandle2GUID(guid, handle);
+    return guid.guidPrefix == participant_->guid().guidPrefix;
+  }
   dds::DataWriterQos writer_qos(const std::string& profile) const {
     dds::DataWriterQos q;
     if (std::find(writer_profiles_.begin(), writer_profiles_.end(), profile) ==
@@ -321,7 +335,7 @@ template <class T>
 class FastWriter final : public detail::WriterBackend, private dds::DataWriterListener {
  public:
   FastWriter(std::shared_ptr<FastParticipant> p, const detail::EndpointSpec& spec)
-      : participant_(std::move(p)) {
+      : participant_(std::move(p)), ignore_local_(spec.ignore_local) {
     const dds::DataWriterQos qos = participant_->writer_qos(spec.qos_profile);
     topic_ = participant_->acquire_topic<T>(spec.topic, &state_);
     writer_ =
@@ -354,8 +368,15 @@ class FastWriter final : public detail::WriterBackend, private dds::DataWriterLi
 
  private:
   void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& s) override {
-    state_.matched = s.current_count;
-    state_.emit(internal::event(EventKind::kMatched, s.current_count, s.current_count_change,
+    // ignore_local: readers of this participant are left out of the count (and their samples
+    // are delivered by the intra-process layer, theirs dropped at take).
+    if (ignore_local_ && participant_->is_local(s.last_subscription_handle)) {
+      local_matched_ += s.current_count_change;
+      state_.matched = s.current_count - local_matched_;
+      return;
+    }
+    state_.matched = s.current_count - local_matched_;
+    state_.emit(internal::event(EventKind::kMatched, state_.matched.load(), s.current_count_change,
                                 static_cast<std::uint32_t>(s.total_count)));
   }
   void on_offered_deadline_missed(dds::DataWriter*,
@@ -377,6 +398,8 @@ class FastWriter final : public detail::WriterBackend, private dds::DataWriterLi
   }
 
   std::shared_ptr<FastParticipant> participant_;
+  bool ignore_local_ = false;
+  std::int32_t local_matched_ = 0;  ///< ignore_local: matched readers of this participant
   dds::Topic* topic_ = nullptr;
   dds::DataWriter* writer_ = nullptr;
   std::mutex mutex_;
@@ -400,7 +423,7 @@ template <class T>
 class FastReader final : public detail::ReaderBackend, private dds::DataReaderListener {
  public:
   FastReader(std::shared_ptr<FastParticipant> p, const detail::EndpointSpec& spec)
-      : participant_(std::move(p)) {
+      : participant_(std::move(p)), ignore_local_(spec.ignore_local) {
     const dds::DataReaderQos qos = participant_->reader_qos(spec.qos_profile);
     topic_ = participant_->acquire_topic<T>(spec.topic, &state_);
     reader_ = participant_->subscriber()->create_datareader(topic_, qos, this, mask(false));
@@ -424,6 +447,7 @@ class FastReader final : public detail::ReaderBackend, private dds::DataReaderLi
     dds::SampleInfo si;
     while (reader_->take_next_sample(&sample_, &si) == ReturnCode_t::RETCODE_OK) {
       if (!si.valid_data) continue;
+      if (ignore_local_ && participant_->is_local(si.publication_handle)) continue;
       if (!from_fastdds(sample_, *static_cast<T*>(message))) {
         ++state_.invalid_samples;
         continue;
@@ -462,8 +486,13 @@ class FastReader final : public detail::ReaderBackend, private dds::DataReaderLi
 
   void on_data_available(dds::DataReader*) override { data_.invoke(); }
   void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) override {
-    state_.matched = s.current_count;
-    state_.emit(internal::event(EventKind::kMatched, s.current_count, s.current_count_change,
+    if (ignore_local_ && participant_->is_local(s.last_publication_handle)) {
+      local_matched_ += s.current_count_change;
+      state_.matched = s.current_count - local_matched_;
+      return;
+    }
+    state_.matched = s.current_count - local_matched_;
+    state_.emit(internal::event(EventKind::kMatched, state_.matched.load(), s.current_count_change,
                                 static_cast<std::uint32_t>(s.total_count)));
   }
   void on_requested_deadline_missed(dds::DataReader*,
@@ -490,6 +519,8 @@ class FastReader final : public detail::ReaderBackend, private dds::DataReaderLi
   }
 
   std::shared_ptr<FastParticipant> participant_;
+  bool ignore_local_ = false;
+  std::int32_t local_matched_ = 0;  ///< ignore_local: matched writers of this participant
   dds::Topic* topic_ = nullptr;
   dds::DataReader* reader_ = nullptr;
   std::mutex mutex_;

@@ -46,6 +46,12 @@ struct ParticipantOptions {
   /// IPv4 addresses the profile may use besides loopback: a multi-host deployment's hosts
   /// (the launcher passes them in WMR_DDS_ALLOW). Empty: loopback only.
   std::vector<std::string> allowed_addresses;
+  /// Endpoints of this participant deliver to each other within the process: a sample is copied
+  /// from writer to reader as the plain struct, without serialization, the network or a
+  /// middleware thread; DDS carries only what other participants read or write (docs/BUS.md,
+  /// "Within a process"). The components composed into one process (wmr-compose) share one such
+  /// participant.
+  bool intra_process = false;
   /// DDS Security (docs/SECURITY.md): the folder `wmr security init` made. Empty: no security
   /// (the participant then neither sees nor is seen by secure ones).
   std::string secure_dir;
@@ -169,6 +175,9 @@ struct EndpointSpec {
   MessageKind kind;
   std::string topic;        ///< full DDS topic name
   std::string qos_profile;  ///< profile name in the QoS file
+  /// Neither match nor deliver to endpoints of this same participant (the intra-process layer
+  /// delivers those itself): matched counts and samples are the other participants' only.
+  bool ignore_local = false;
 };
 
 /// A backend's writer for one topic; `write` receives the plain struct of spec.kind.

@@ -60,6 +60,20 @@ wmr_run_equals_sim(run_equals_sim.mixed.eight_offset.supermario 90 0 ${WMR_TASKS
 wmr_run_equals_sim(run_equals_sim.mixed.demo.ideal 90 0 ${WMR_TASKS}/demo.yaml ideal
                    --backend fastdds --backend-of robot=cyclonedds)
 
+# Composed (wmr-compose, intra-process delivery): odometry, planner and controller in one process
+# with the robot, the recorder and the supervisor outside; and all six in one process.
+wmr_run_equals_sim(run_equals_sim.composed.eight_offset.supermario 90 0
+                   ${WMR_TASKS}/eight_offset.yaml supermario --compose control=odometry,planner,controller)
+wmr_run_equals_sim(run_equals_sim.composed.cyclonedds.parallel_parking_dfl.ideal 90 0
+                   ${WMR_TASKS}/parallel_parking_dfl.yaml ideal --backend cyclonedds
+                   --compose control=odometry,planner,controller)
+wmr_run_equals_sim(run_equals_sim.composed_all.eight_matched.supermario 90 0
+                   ${WMR_TASKS}/eight_matched.yaml supermario
+                   --compose all=recorder,odometry,planner,controller,supervisor,robot)
+wmr_run_equals_sim(run_equals_sim.composed_all.cyclonedds.demo.ideal 90 0 ${WMR_TASKS}/demo.yaml
+                   ideal --backend cyclonedds
+                   --compose all=recorder,odometry,planner,controller,supervisor,robot)
+
 # Through the byte stream: the robot process drives wmr-board --lockstep over a pty with the serial
 # driver (docs/DRIVERS.md). The 8-bit frames quantise as the supermario boards do, so the numbers
 # are the in-process simulator's, bit for bit, on either vendor.

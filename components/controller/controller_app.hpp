@@ -34,4 +34,8 @@ struct ControllerOptions {
 
 int run(component::Context& context, const ControllerOptions& options);
 
+/// The process's main (wmr-controller, or one thread of wmr-compose): parses `argv` and runs until
+/// the end. Exit code as docs/COMPONENTS.md says.
+int main(int argc, char** argv);
+
 }  // namespace wmr::controller_app

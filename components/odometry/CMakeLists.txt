@@ -1,4 +1,4 @@
-add_library(wmr_odometry_app STATIC odometry_app.cpp)
+add_library(wmr_odometry_app STATIC odometry_app.cpp odometry_main.cpp)
 target_include_directories(wmr_odometry_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wmr_odometry_app PUBLIC wmr_component PRIVATE wmr_warnings)
 

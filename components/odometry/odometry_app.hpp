@@ -37,4 +37,8 @@ OdometryState parse_state(const std::string& text, const std::string& what);
 
 int run(component::Context& context, const OdometryOptions& options);
 
+/// The process's main (wmr-odometry, or one thread of wmr-compose): parses `argv` and runs until
+/// the end. Exit code as docs/COMPONENTS.md says.
+int main(int argc, char** argv);
+
 }  // namespace wmr::odometry_app

@@ -21,4 +21,8 @@ namespace wmr::planner_app {
 
 int run(component::Context& context);
 
+/// The process's main (wmr-planner, or one thread of wmr-compose): parses `argv` and runs until
+/// the end. Exit code as docs/COMPONENTS.md says.
+int main(int argc, char** argv);
+
 }  // namespace wmr::planner_app

@@ -1,7 +1,11 @@
 find_package(nlohmann_json 3 REQUIRED)
-add_executable(wmr-robot main.cpp robot_app.cpp)
-target_link_libraries(wmr-robot PRIVATE wmr_component wmr_serial nlohmann_json::nlohmann_json
-                                        wmr_warnings)
+add_library(wmr_robot_app STATIC robot_app.cpp robot_main.cpp)
+target_include_directories(wmr_robot_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(wmr_robot_app PUBLIC wmr_component
+                                    PRIVATE wmr_serial nlohmann_json::nlohmann_json wmr_warnings)
+
+add_executable(wmr-robot main.cpp)
+target_link_libraries(wmr-robot PRIVATE wmr_robot_app wmr_warnings)
 
 if(WMR_BUILD_TESTS)
   # A misbehaving controller against the real robot process (test/robot_refusals.sh). Domains

@@ -70,4 +70,8 @@ std::string check_driver(const std::string& driver);
 /// @throws std::invalid_argument for an unknown driver or a bad configuration.
 int run(component::Context& context, RobotOptions options);
 
+/// The process's main (wmr-robot, or one thread of wmr-compose): parses `argv` and runs until
+/// the end. Exit code as docs/COMPONENTS.md says.
+int main(int argc, char** argv);
+
 }  // namespace wmr::robot_app

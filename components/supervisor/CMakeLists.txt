@@ -1,5 +1,5 @@
 # wmr-supervisor: runs a task file over the bus (task → controller, planner; task_status back).
-add_library(wmr_supervisor STATIC supervisor.cpp)
+add_library(wmr_supervisor STATIC supervisor.cpp supervisor_main.cpp)
 target_include_directories(wmr_supervisor PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wmr_supervisor PUBLIC wmr_component PRIVATE wmr_warnings)
 

@@ -73,4 +73,8 @@ std::vector<std::string> missing_components(const std::vector<std::string>& expe
 /// "controller (on host desk), robot (on host robot_pc)" for names "component@host".
 std::string describe_components(const std::vector<std::string>& names);
 
+/// The process's main (wmr-supervisor, or one thread of wmr-compose): parses `argv` and runs until
+/// the end. Exit code as docs/COMPONENTS.md says.
+int main(int argc, char** argv);
+
 }  // namespace wmr::supervisor

@@ -95,7 +95,7 @@ class Reader : public config::YamlReader<DeploymentError> {
     const std::string what = "component " + std::to_string(index + 1);
     only_keys(n,
               {"name", "host", "executable", "args", "env", "backend", "exit_with", "ok_exit",
-               "participant", "restart"},
+               "participant", "restart", "process", "realtime"},
               what);
     ComponentSpec c;
     if (!n["name"]) fail(n, what + ": 'name' is required");
@@ -121,7 +121,29 @@ class Reader : public config::YamlReader<DeploymentError> {
       }
     }
     if (n["restart"]) c.restart = restart(n["restart"], c.name + ".restart");
+    if (n["process"]) c.process = name(n["process"], c.name + ".process");
+    if (n["realtime"]) c.realtime = realtime(n["realtime"], c.name + ".realtime");
     return c;
+  }
+
+  /// {sched_fifo: 1..99, cpus: [N, ...], mlockall: bool}
+  RealtimeSpec realtime(const YAML::Node& n, const std::string& what) const {
+    if (!n.IsMap()) fail(n, what + " must be a mapping {sched_fifo: P, cpus: [N], mlockall: B}");
+    only_keys(n, {"sched_fifo", "cpus", "mlockall"}, what);
+    RealtimeSpec r;
+    if (n["sched_fifo"]) {
+      r.sched_fifo = static_cast<int>(integer(n["sched_fifo"], what + ".sched_fifo", 1, 99));
+    }
+    if (n["cpus"]) {
+      if (!n["cpus"].IsSequence() || n["cpus"].size() == 0) {
+        fail(n["cpus"], what + ".cpus must be a non-empty list of CPU numbers");
+      }
+      for (const auto& cpu : n["cpus"]) {
+        r.cpus.push_back(static_cast<int>(integer(cpu, what + ".cpus item", 0, 1023)));
+      }
+    }
+    if (n["mlockall"]) r.mlockall = boolean(n["mlockall"], what + ".mlockall");
+    return r;
   }
 
   /// `restart: never | on-failure`, or the mapping {policy, max_tries, backoff_s, max_backoff_s}.
@@ -260,6 +282,11 @@ class Reader : public config::YamlReader<DeploymentError> {
       d.components.push_back(std::move(c));
     }
     if (exit_with > 1) fail(list, "at most one component may have exit_with: true");
+    try {
+      group_processes(d);
+    } catch (const DeploymentError& e) {
+      fail(list, e.what());
+    }
     return d;
   }
 };
@@ -294,6 +321,28 @@ Deployment load_deployment(const std::filesystem::path& path) {
   text << f.rdbuf();
   return parse_deployment(text.str(), path.string());
 }
+
+namespace {
+
+std::vector<std::string> split_items(const std::string& text, char sep) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const auto end = std::min(text.find(sep, start), text.size());
+    if (end > start) out.push_back(text.substr(start, end - start));
+    start = end + 1;
+  }
+  return out;
+}
+
+std::optional<int> parse_int(const std::string& s) {
+  if (s.empty() || s.size() > 4 || s.find_first_not_of("0123456789") != std::string::npos) {
+    return std::nullopt;
+  }
+  return std::stoi(s);
+}
+
+}  // namespace
 
 std::string to_yaml(const Deployment& d) {
   YAML::Emitter out;
@@ -339,6 +388,17 @@ std::string to_yaml(const Deployment& d) {
     if (c.ok_exit != std::vector<int>{0}) {
       out << YAML::Key << "ok_exit" << YAML::Value << YAML::Flow << c.ok_exit;
     }
+    if (!c.realtime.empty()) {
+      out << YAML::Key << "realtime" << YAML::Value << YAML::Flow << YAML::BeginMap;
+      if (c.realtime.sched_fifo) {
+        out << YAML::Key << "sched_fifo" << YAML::Value << *c.realtime.sched_fifo;
+      }
+      if (!c.realtime.cpus.empty()) {
+        out << YAML::Key << "cpus" << YAML::Value << YAML::Flow << c.realtime.cpus;
+      }
+      if (c.realtime.mlockall) out << YAML::Key << "mlockall" << YAML::Value << true;
+      out << YAML::EndMap;
+    }
     if (c.restart.mode == RestartPolicy::Mode::kOnFailure) {
       out << YAML::Key << "restart" << YAML::Value << YAML::Flow << YAML::BeginMap;
       out << YAML::Key << "policy" << YAML::Value << "on-failure";
@@ -351,6 +411,137 @@ std::string to_yaml(const Deployment& d) {
   }
   out << YAML::EndSeq << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
+}
+
+void group_processes(Deployment& d) {
+  std::vector<ComponentSpec> out;
+  std::map<std::string, std::size_t> at;  ///< process name → its index in `out`
+  std::set<std::string> names;
+  for (const auto& c : d.components) names.insert(c.name);
+  const auto bad = [&](const std::string& process, const std::string& why) {
+    return DeploymentError("process '" + process + "': " + why);
+  };
+  for (auto& c : d.components) {
+    if (c.process.empty()) {
+      out.push_back(std::move(c));
+      continue;
+    }
+    std::string kind = std::filesystem::path(c.executable).filename().string();
+    if (kind.rfind("wmr-", 0) == 0) kind.erase(0, 4);
+    if (std::find(kComposable.begin(), kComposable.end(), kind) == kComposable.end()) {
+      std::string list;
+      for (const auto k : kComposable) list += (list.empty() ? "" : ", ") + std::string(k);
+      throw bad(c.process, c.name + " (" + c.executable +
+                               ") cannot share a process: wmr-compose hosts " + list);
+    }
+    if (c.process != c.name && names.count(c.process) != 0) {
+      throw bad(c.process, "is also the name of a component");
+    }
+    auto it = at.find(c.process);
+    if (it == at.end()) {
+      ComponentSpec p;
+      p.name = c.process;
+      p.host = c.host;
+      p.executable = "wmr-compose";
+      p.backend = c.backend;
+      p.restart = c.restart;
+      p.realtime = c.realtime;
+      p.ok_exit = c.ok_exit;
+      it = at.emplace(c.process, out.size()).first;
+      out.push_back(std::move(p));
+    }
+    ComponentSpec& p = out[it->second];
+    const auto agree = [&](bool same, const std::string& what) {
+      if (!same) throw bad(p.name, c.name + "'s " + what + " differs from its other components'");
+    };
+    agree(p.host == c.host, "host");
+    agree(p.backend == c.backend, "backend");
+    agree(p.restart == c.restart, "restart policy (a process restarts as a whole)");
+    agree(p.realtime == c.realtime, "realtime settings (they are the process's)");
+    agree(c.participant, "participant: false (every composable component has one)");
+    if (!p.args.empty()) p.args.emplace_back("--");
+    p.args.push_back(kind);
+    p.args.insert(p.args.end(), c.args.begin(), c.args.end());
+    for (const auto& [k, v] : c.env) {
+      auto [e, inserted] = p.env.emplace(k, v);
+      agree(inserted || e->second == v, "env " + k);
+    }
+    p.exit_with = p.exit_with || c.exit_with;
+    for (const int code : c.ok_exit) {
+      if (std::find(p.ok_exit.begin(), p.ok_exit.end(), code) == p.ok_exit.end()) {
+        p.ok_exit.push_back(code);
+      }
+    }
+  }
+  d.components = std::move(out);
+}
+
+void compose(Deployment& d, const std::vector<std::string>& specs) {
+  for (const auto& s : specs) {
+    const auto eq = s.find('=');
+    const std::string group = eq == std::string::npos ? "" : s.substr(0, eq);
+    if (group.empty() || eq + 1 >= s.size()) {
+      throw std::invalid_argument("--compose '" + s + "': expected GROUP=COMPONENT,COMPONENT,...");
+    }
+    std::string rest = s.substr(eq + 1);
+    std::size_t start = 0;
+    while (start <= rest.size()) {
+      const auto end = std::min(rest.find(',', start), rest.size());
+      const std::string member = rest.substr(start, end - start);
+      start = end + 1;
+      auto it = std::find_if(d.components.begin(), d.components.end(),
+                             [&](const ComponentSpec& c) { return c.name == member; });
+      if (it == d.components.end()) {
+        std::string names;
+        for (const auto& c : d.components) names += (names.empty() ? "" : ", ") + c.name;
+        throw std::invalid_argument("--compose '" + s + "': no component '" + member +
+                                    "'; expected some of: " + names);
+      }
+      it->process = group;
+    }
+  }
+  try {
+    group_processes(d);
+  } catch (const DeploymentError& e) {
+    throw std::invalid_argument(std::string("--compose: ") + e.what());
+  }
+}
+
+void set_realtime(Deployment& d, const std::vector<std::string>& specs) {
+  for (const auto& s : specs) {
+    const auto colon = s.find(':');
+    const std::string who = colon == std::string::npos ? "" : s.substr(0, colon);
+    auto it = std::find_if(d.components.begin(), d.components.end(),
+                           [&](const ComponentSpec& c) { return c.name == who; });
+    const auto bad = [&](const std::string& why) {
+      return std::invalid_argument("--realtime '" + s + "': " + why);
+    };
+    if (it == d.components.end()) {
+      throw bad("expected NAME:sched_fifo=P,cpus=A+B,mlockall with NAME a component or process");
+    }
+    RealtimeSpec r;
+    for (const auto& item : split_items(s.substr(colon + 1), ',')) {
+      const auto eq = item.find('=');
+      const std::string key = item.substr(0, eq);
+      const std::string value = eq == std::string::npos ? "" : item.substr(eq + 1);
+      if (key == "mlockall" && eq == std::string::npos) {
+        r.mlockall = true;
+      } else if (key == "sched_fifo") {
+        const auto p = parse_int(value);
+        if (!p || *p < 1 || *p > 99) throw bad("sched_fifo '" + value + "': expected 1..99");
+        r.sched_fifo = *p;
+      } else if (key == "cpus") {
+        for (const auto& cpu : split_items(value, '+')) {
+          const auto n = parse_int(cpu);
+          if (!n || *n < 0 || *n > 1023) throw bad("cpus '" + value + "': expected N or N+M");
+          r.cpus.push_back(*n);
+        }
+      } else {
+        throw bad("'" + item + "': expected sched_fifo=P, cpus=A+B or mlockall");
+      }
+    }
+    it->realtime = r;
+  }
 }
 
 double RestartPolicy::backoff_before(int n) const {

@@ -29,6 +29,9 @@
 ///     executable: wmr-odometry
 ///     restart: on-failure         # optional: started again when it dies (docs/RELIABILITY.md)
 ///     # or restart: {policy: on-failure, max_tries: 3, backoff_s: 0.2, max_backoff_s: 5}
+///     process: control            # optional: run in one process (wmr-compose) with the other
+///                                 # components of process `control` (group_processes())
+///     realtime: {sched_fifo: 80, cpus: [1], mlockall: true}   # optional, per process
 /// ```
 ///
 /// A multi-host deployment (docs/DEPLOYMENT.md) names its hosts and puts every component on one:
@@ -41,12 +44,14 @@
 ///   - {name: robot, host: robot_pc, executable: wmr-robot, args: [...]}
 /// ```
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace wmr::launch {
@@ -81,6 +86,20 @@ struct RestartPolicy {
   friend bool operator==(const RestartPolicy&, const RestartPolicy&) = default;
 };
 
+/// Real-time settings of a process (docs/DEPLOYMENT.md, "Real-time settings"), applied by the
+/// launcher before it starts the executable (mlockall by the process itself: $WMR_MLOCKALL).
+struct RealtimeSpec {
+  std::optional<int> sched_fifo;  ///< SCHED_FIFO with this priority (1..99); none: SCHED_OTHER
+  std::vector<int> cpus;          ///< CPU affinity (CPU numbers); empty: every CPU
+  bool mlockall = false;          ///< lock every page, present and future, into RAM
+  [[nodiscard]] bool empty() const { return !sched_fifo && cpus.empty() && !mlockall; }
+  friend bool operator==(const RealtimeSpec&, const RealtimeSpec&) = default;
+};
+
+/// The components wmr-compose can host (its first argument of each group).
+inline constexpr std::array<std::string_view, 6> kComposable{
+    "robot", "odometry", "planner", "controller", "supervisor", "recorder"};
+
 struct ComponentSpec {
   std::string name;
   std::string host;  ///< a HostSpec name; empty in a deployment without hosts
@@ -96,6 +115,10 @@ struct ComponentSpec {
   bool participant = true;
   /// A restarted component gets WMR_RESTART=n (n = 1, 2, ...) in its environment.
   RestartPolicy restart;
+  /// The process it shares with the other components of that name (empty: its own). Resolved
+  /// by group_processes(): the launcher only sees whole processes.
+  std::string process;
+  RealtimeSpec realtime;
 };
 
 struct Deployment {
@@ -115,6 +138,21 @@ struct Deployment {
   /// The host named `name`. @throws DeploymentError listing the hosts if there is none.
   [[nodiscard]] const HostSpec& host(const std::string& name) const;
 };
+
+/// Replaces the components that name a `process` by one component per process: `wmr-compose`
+/// with each member's kind (its executable without "wmr-") and arguments, separated by "--".
+/// The process takes the members' environment (merged), ok_exit (every member's) and exit_with
+/// (any member's); their host, backend, restart policy and real-time settings must agree.
+/// @throws DeploymentError naming the process and what does not fit.
+void group_processes(Deployment& d);
+
+/// `--compose GROUP=a,b,c` (wmr run, bench realtime): sets `process` = GROUP on the components
+/// named a, b, c, then group_processes(). @throws std::invalid_argument naming the bad value.
+void compose(Deployment& d, const std::vector<std::string>& specs);
+
+/// `--realtime NAME:sched_fifo=P,cpus=A+B,mlockall`: the real-time settings of component (or
+/// process) NAME. @throws std::invalid_argument naming the bad value.
+void set_realtime(Deployment& d, const std::vector<std::string>& specs);
 
 /// Reads and validates a deployment file. @throws DeploymentError ("file:line: reason").
 Deployment load_deployment(const std::filesystem::path& path);

@@ -164,6 +164,30 @@ std::string expand(const std::string& s, const std::map<std::string, std::string
   return out;
 }
 
+/// In a forked child: its CPU affinity and scheduling class (inherited across exec). The error,
+/// naming the setting and what to do; empty when applied.
+std::string apply_realtime(const RealtimeSpec& r) {
+  if (!r.cpus.empty()) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    for (const int cpu : r.cpus) CPU_SET(cpu, &set);
+    if (::sched_setaffinity(0, sizeof(set), &set) != 0) {
+      return "realtime.cpus: sched_setaffinity: " + std::string(std::strerror(errno)) +
+             " (is every CPU listed online? nproc says how many there are)";
+    }
+  }
+  if (r.sched_fifo) {
+    sched_param p{};
+    p.sched_priority = *r.sched_fifo;
+    if (::sched_setscheduler(0, SCHED_FIFO, &p) != 0) {
+      return "realtime.sched_fifo " + std::to_string(*r.sched_fifo) +
+             ": sched_setscheduler: " + std::strerror(errno) +
+             " (needs root, CAP_SYS_NICE or an rtprio limit: ulimit -r)";
+    }
+  }
+  return {};
+}
+
 struct Child {
   std::string name;
   std::string netns_path;  ///< /run/netns/NAME to enter before exec; empty: this one
@@ -176,6 +200,7 @@ struct Child {
   std::vector<std::string> envp;  ///< without WMR_RESTART (added for a restart)
   bool exit_with = false;
   std::vector<int> ok_exit;
+  RealtimeSpec realtime;  ///< applied in the child before exec (mlockall: $WMR_MLOCKALL)
   pid_t pid = -1;
   int fd = -1;  ///< read end of its stdout+stderr pipe
   std::string partial;
@@ -452,6 +477,7 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
     c.exit_with = spec.exit_with;
     c.ok_exit = spec.ok_exit;
     c.restart = spec.restart;
+    c.realtime = spec.realtime;
     c.exe = find_executable(spec, o.exe_dir);
     std::map<std::string, std::string> env;
     for (char** e = environ; *e != nullptr; ++e) {
@@ -478,6 +504,7 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
     env["WMR_COMPONENT"] = spec.name;
     env["WMR_HOST"] = spec.host.empty() ? "local" : spec.host;
     env["WMR_EXPECT"] = expect;
+    if (spec.realtime.mlockall) env["WMR_MLOCKALL"] = "1";
     if (d.multi_host()) {
       const auto b = env.find("WMR_BACKEND");
       const std::string backend = b == env.end() || b->second.empty() ? "fastdds" : b->second;
@@ -577,6 +604,11 @@ int run_deployment(const Deployment& d, const LaunchOptions& o) {
           ::_exit(127);
         }
         ::close(ns);
+      }
+      if (const std::string err = apply_realtime(c.realtime); !err.empty()) {
+        const std::string msg = c.name + ": " + err + "\n";
+        [[maybe_unused]] const auto n = ::write(2, msg.data(), msg.size());
+        ::_exit(127);
       }
       const int devnull = ::open("/dev/null", O_RDONLY);
       if (devnull >= 0) ::dup2(devnull, 0);

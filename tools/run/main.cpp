@@ -6,7 +6,7 @@
 //           [--mode lockstep|realtime] [--driver emulator|serial]
 //           [--profile ideal|supermario] [--seed N] [--set key=value]...
 //           [--record FILE.db] [--json] [--domain N] [--robot NAME] [--quiet]
-//           [--restart NAME,...]
+//           [--restart NAME,...] [--compose GROUP=NAME,NAME,...]...
 //           [--hosts local|netns [--discovery peers|server] [--host-rate HOST=RATE]...]
 //   wmr-run TASK_FILE --from-recording FILE.db [same options as the run]
 //
@@ -61,6 +61,7 @@ struct Options {
   std::string driver = "emulator";
   std::vector<std::string> board_args;  ///< --board-arg: more options of wmr-board (faults)
   std::vector<std::string> restart;     ///< --restart NAME: restart: on-failure for those
+  std::vector<std::string> compose;     ///< --compose GROUP=a,b: those in one process
   std::string profile = "ideal";
   std::uint64_t seed = 1;
   std::vector<std::string> sets;
@@ -294,7 +295,7 @@ int run(Options& o) {
     if (!recording.parent_path().empty()) fs::create_directories(recording.parent_path());
   }
 
-  const auto d = make_deployment(o, plan, config, recording, rec_dir);
+  auto d = make_deployment(o, plan, config, recording, rec_dir);
   for (const auto& r : o.restart) {
     if (std::none_of(d.components.begin(), d.components.end(),
                      [&](const auto& c) { return c.name == r; })) {
@@ -305,6 +306,13 @@ int run(Options& o) {
       return 2;
     }
   }
+  try {
+    wmr::launch::compose(d, o.compose);  // after --restart: it names components
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "wmr run: " << e.what() << "\n";
+    return 2;
+  }
+
   // --hosts netns: a namespace per host, removed on every way out of this function.
   std::optional<wmr::launch::NetnsSet> netns;
   if (o.hosts == "netns") {
@@ -443,6 +451,9 @@ int main(int argc, char** argv) {
                  "restart: on-failure (3 tries, backoff 0.2 s doubling) for these components "
                  "(docs/RELIABILITY.md)")
       ->delimiter(',');
+  app.add_option("--compose", o.compose,
+                 "GROUP=NAME,NAME,...: these components in one process, wmr-compose, with "
+                 "intra-process delivery (docs/DEPLOYMENT.md); repeatable");
   app.add_option("--board-arg", o.board_args,
                  "--driver serial: one more option of wmr-board, e.g. --board-arg=--unplug-at=3 "
                  "(repeatable; faults in real time only)");

@@ -114,6 +114,58 @@ TEST(Deployment, RestartPoliciesParseRoundTripAndBadOnesAreNamed) {
             std::string::npos);
 }
 
+TEST(Deployment, ProcessGroupsBecomeOneComposedProcess) {
+  const Deployment d = parse_deployment(R"(components:
+  - {name: recorder, executable: wmr-recorder, args: [--out, r.db]}
+  - {name: odometry, executable: wmr-odometry, args: [--mode, lockstep], process: control}
+  - name: controller
+    executable: wmr-controller
+    args: [--mode, lockstep]
+    process: control
+    ok_exit: [0, 1]
+    env: {A: "1"}
+  - {name: supervisor, executable: wmr-supervisor, args: [t.yaml], exit_with: true,
+     realtime: {sched_fifo: 20, cpus: [0, 1], mlockall: true}}
+)",
+                                        "d.yaml");
+  ASSERT_EQ(d.components.size(), 3u);
+  const ComponentSpec& c = d.components[1];
+  EXPECT_EQ(c.name, "control");
+  EXPECT_EQ(c.executable, "wmr-compose");
+  EXPECT_EQ(c.args, (std::vector<std::string>{"odometry", "--mode", "lockstep", "--", "controller",
+                                              "--mode", "lockstep"}));
+  EXPECT_EQ(c.ok_exit, (std::vector<int>{0, 1}));
+  EXPECT_EQ(c.env.at("A"), "1");
+  const RealtimeSpec& rt = d.components[2].realtime;
+  EXPECT_EQ(rt.sched_fifo, 20);
+  EXPECT_EQ(rt.cpus, (std::vector<int>{0, 1}));
+  EXPECT_TRUE(rt.mlockall);
+  // The written file reads back the same.
+  const Deployment again = parse_deployment(to_yaml(d), "again.yaml");
+  EXPECT_EQ(again.components[1].args, c.args);
+  EXPECT_EQ(again.components[2].realtime, rt);
+
+  EXPECT_NE(error_of("components:\n  - {name: a, executable: /bin/true, process: p}\n")
+                .find("(/bin/true) cannot share a process: wmr-compose hosts robot, odometry"),
+            std::string::npos);
+  EXPECT_NE(error_of("components:\n  - {name: a, executable: wmr-robot, process: p, backend: "
+                     "cyclonedds}\n  - {name: b, executable: wmr-planner, process: p}\n")
+                .find("process 'p': b's backend differs"),
+            std::string::npos);
+  EXPECT_NE(error_of("components:\n  - {name: a, executable: wmr-robot, realtime: {sched_fifo: "
+                     "100}}\n")
+                .find("sched_fifo"),
+            std::string::npos);
+
+  Deployment e = parse_deployment(kOne, "d.yaml");
+  EXPECT_THROW(compose(e, {"g=nobody"}), std::invalid_argument);
+  EXPECT_THROW(compose(e, {"=a"}), std::invalid_argument);
+  EXPECT_THROW(set_realtime(e, {"a:sched_fifo=0"}), std::invalid_argument);
+  EXPECT_THROW(set_realtime(e, {"a:cpus=x"}), std::invalid_argument);
+  set_realtime(e, {"a:sched_fifo=5,cpus=0+1,mlockall"});
+  EXPECT_EQ(e.components[0].realtime, (RealtimeSpec{5, {0, 1}, true}));
+}
+
 TEST(Deployment, StructuredKeysAndAliasBombsAreRefused) {
   EXPECT_NE(error_of("{[a]: 1}\n").find("a key must be a plain name"), std::string::npos);
   // Each level doubles the aliased nodes: 2^30 nodes if walked naively.

@@ -3,12 +3,14 @@
 #include <fnmatch.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <sys/mman.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -267,6 +269,28 @@ bus::EventHandler writer_watch(const Context& ctx, std::string topic, std::strin
   };
 }
 
+namespace {
+
+/// The process's shared participant (enable_composition()).
+struct Composition {
+  std::mutex mutex;
+  bool enabled = false;
+  std::string first;  ///< the component that made it
+  bus::ParticipantOptions options;
+  std::weak_ptr<bus::Participant> participant;
+};
+Composition& composition() {
+  static Composition c;
+  return c;
+}
+
+}  // namespace
+
+void enable_composition() {
+  const std::lock_guard lock(composition().mutex);
+  composition().enabled = true;
+}
+
 std::shared_ptr<bus::Participant> make_participant(const CommonOptions& o, std::string_view name) {
   bus::ParticipantOptions p;
   p.backend = o.backend;
@@ -279,7 +303,37 @@ std::shared_ptr<bus::Participant> make_participant(const CommonOptions& o, std::
     p.secure_dir = o.secure_dir;
     p.identity = o.identity.empty() ? std::string(name) : o.identity;
   }
-  return bus::make_participant(p);
+  Composition& c = composition();
+  const std::lock_guard lock(c.mutex);
+  if (!c.enabled) return bus::make_participant(p);
+  if (!p.secure_dir.empty()) {
+    throw std::invalid_argument(
+        std::string(name) +
+        ": DDS Security in a composed process is not supported (its components would share one "
+        "identity): run the components as separate processes with --secure");
+  }
+  p.backend = bus::resolve_backend(p.backend);
+  p.intra_process = true;
+  if (auto shared = c.participant.lock()) {
+    const auto differs = [&](std::string_view what, const auto& mine, const auto& theirs) {
+      if (mine == theirs) return;
+      throw std::invalid_argument(std::string(name) + ": its " + std::string(what) +
+                                  " differs from that of " + c.first +
+                                  ", in the same process: components composed into one process "
+                                  "share one participant (backend, domain, profiles, addresses)");
+    };
+    differs("backend", p.backend, c.options.backend);
+    differs("domain", p.domain_id, c.options.domain_id);
+    differs("--dds-profile", p.dds_profile_file, c.options.dds_profile_file);
+    differs("--qos-file", p.qos_file, c.options.qos_file);
+    differs("--allow-address list", p.allowed_addresses, c.options.allowed_addresses);
+    return shared;
+  }
+  auto shared = bus::make_participant(p);
+  c.first = std::string(name);
+  c.options = p;
+  c.participant = shared;
+  return shared;
 }
 
 void install_stop_handlers() {
@@ -355,6 +409,11 @@ int run_main(std::string_view component, int argc, char** argv,
   log->set_level(spdlog::level::from_str(ctx.options.log_level));
   ctx.log = log;
   try {
+    if (env_or("WMR_MLOCKALL", "") == "1" && ::mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+      throw std::invalid_argument(std::string("WMR_MLOCKALL=1 (realtime.mlockall): mlockall: ") +
+                                  std::strerror(errno) +
+                                  " (needs root, CAP_IPC_LOCK or a memlock limit: ulimit -l)");
+    }
     for (const auto& r : multi_robot ? ctx.options.robots : std::vector{ctx.options.robot}) {
       if (!bus::is_valid_robot_name(r)) {
         throw std::invalid_argument("--robot '" + r +

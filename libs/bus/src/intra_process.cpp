@@ -3,10 +3,15 @@
 // Every endpoint is a pair: a DDS endpoint that ignores this participant's own endpoints
 // (EndpointSpec::ignore_local), for the other participants, and a local one. A write copies the
 // plain struct once (a shared, immutable copy) into the queue of every compatible local reader of
-// the topic, in the writer's thread, and writes to DDS unless nobody else can read it (a volatile
-// writer without remote readers). Local queues follow the endpoint's QoS profile: keep last N per
+// the topic, in the writer's thread, and writes to DDS unless no other participant's reader is
+// matched: a volatile sample is then for nobody else; a keep-all transient-local one (the lockstep
+// topics, written every period) is kept and written, in order, before the next sample once one is
+// matched (or before wait_for_acks), as a DDS writer sends its history to a late reader. Keep-last
+// transient-local writers (state, command) always write: a late reader gets their newest at once.
+// Local queues follow the endpoint's QoS profile: keep last N per
 // instance (the robot key) or keep all, lifespan, transient-local history for local readers that
 // come late; reliability and durability decide, as in DDS, which writer reaches which reader.
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -139,16 +144,18 @@ class LocalQueue {
       queue_.push(std::move(h));
     }
     ready_.notify_all();
-    (void)handler_.invoke();
+    invoke_handler();
   }
-  /// A DDS sample may be in (the DDS reader's data handler).
+  /// A DDS sample may be in (the DDS reader's data handler, on a middleware thread that may hold
+  /// the vendor reader's lock: it must not wait for a handler running elsewhere, which may be
+  /// waiting for that very lock in take()).
   void dds_data() {
     {
       const std::lock_guard lock(mutex_);
       dds_pending_ = true;
     }
     ready_.notify_all();
-    (void)handler_.invoke();
+    invoke_handler();
   }
   /// The oldest local sample within its lifespan; clears the DDS flag when there is none (the
   /// caller then takes from DDS).
@@ -167,8 +174,24 @@ class LocalQueue {
     std::unique_lock lock(mutex_);
     return ready_.wait_for(lock, timeout, [&] { return !queue_.empty() || dds_pending_; });
   }
-  void set_handler(std::function<void()> h) { handler_.set(std::move(h)); }
-  void invoke_handler() { (void)handler_.invoke(); }
+  void set_handler(std::function<void()> h) {
+    const std::lock_guard lock(handler_mutex_);
+    handler_ = std::move(h);
+  }
+  /// Runs the data handler, or has the thread running it run it once more: never waits for it.
+  void invoke_handler() {
+    again_.store(true);
+    for (;;) {
+      {
+        const std::unique_lock lock(handler_mutex_, std::try_to_lock);
+        if (!lock.owns_lock()) return;  // its holder runs it again (again_)
+        while (again_.exchange(false)) {
+          if (handler_) handler_();
+        }
+      }
+      if (!again_.load()) return;  // set after the loop, before the unlock: once more
+    }
+  }
   [[nodiscard]] const QosProfile& qos() const { return qos_; }
 
  private:
@@ -178,7 +201,9 @@ class LocalQueue {
   std::condition_variable ready_;
   InstanceQueue queue_;
   bool dds_pending_ = false;
-  DataHandlerSlot handler_;
+  std::recursive_mutex handler_mutex_;  ///< held while the handler runs (recursive: it may write)
+  std::function<void()> handler_;
+  std::atomic<bool> again_{false};  ///< data came: the handler has to run (once more)
 };
 
 /// A local writer's side that late readers see: its transient-local history.
@@ -232,6 +257,7 @@ class IntraWriter final : public detail::WriterBackend {
 
   WriteResult write(const void* message) noexcept override {
     if (!ops_.valid(message)) return WriteResult::kInvalid;
+    const std::lock_guard write_lock(write_mutex_);
     try {
       Held h{ops_.copy(message),
              std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -251,14 +277,22 @@ class IntraWriter final : public detail::WriterBackend {
     } catch (const std::bad_alloc&) {
       return WriteResult::kError;
     }
-    // Nobody else can read a volatile sample when no other participant's reader matched.
-    if (history_->qos().durability == QosProfile::Durability::kVolatile &&
-        dds_->status().matched == 0) {
+    const QosProfile& q = history_->qos();
+    const bool held = q.durability == QosProfile::Durability::kTransientLocal &&
+                      q.history == QosProfile::History::kKeepAll;
+    if (dds_->status().matched == 0 &&
+        (held || q.durability == QosProfile::Durability::kVolatile)) {
+      held_ = held_ || held;
       return WriteResult::kOk;
     }
+    if (held_) return write_held();  // the history, this sample last
     return dds_->write(message);
   }
   bool wait_for_acks(std::chrono::nanoseconds timeout) noexcept override {
+    {
+      const std::lock_guard write_lock(write_mutex_);
+      if (held_ && dds_->status().matched > 0 && write_held() != WriteResult::kOk) return false;
+    }
     return dds_->wait_for_acks(timeout);  // local readers have every sample once written
   }
   [[nodiscard]] EndpointStatus status() const override {
@@ -276,6 +310,21 @@ class IntraWriter final : public detail::WriterBackend {
   std::unique_ptr<detail::WriterBackend> dds_;
   std::shared_ptr<LocalHistory> history_;
   Ops ops_;
+  std::mutex write_mutex_;
+  bool held_ = false;  ///< keep-all transient-local samples kept, not yet written to DDS
+
+  /// Writes the kept history to DDS (a reader of another participant matched). Under write_mutex_.
+  WriteResult write_held() noexcept {
+    held_ = false;
+    try {
+      for (const Held& h : history_->copy()) {
+        if (const WriteResult r = dds_->write(h.message.get()); r != WriteResult::kOk) return r;
+      }
+    } catch (const std::bad_alloc&) {
+      return WriteResult::kError;
+    }
+    return WriteResult::kOk;
+  }
 };
 
 class IntraReader final : public detail::ReaderBackend {

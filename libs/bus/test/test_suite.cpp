@@ -6,6 +6,7 @@
 #include <atomic>
 #include <mutex>
 #include <optional>
+#include <thread>
 
 #include "test_support.hpp"
 
@@ -616,8 +617,16 @@ TEST(BusIntraProcess, DeliversOnceWithoutDdsAndCountsLocalMatches) {
   ASSERT_TRUE(reader.take(got, &info)) << "delivered within write(), before it returned";
   EXPECT_EQ(differences(sent, got), std::vector<std::string>{});
   EXPECT_GT(info.source_timestamp_ns, 0);
-  // The DDS copy of a local sample is never delivered a second time.
+  // The DDS copy of a local sample is never delivered a second time, and the process's own DDS
+  // endpoints, matched by now, are not counted.
   EXPECT_EQ(take_n(reader, 1, 300ms).size(), 0u);
+  EXPECT_EQ(writer.matched(), 1);
+  EXPECT_EQ(reader.matched(), 1);
+  // Three local readers are three matches (the robot waits for its clock's readers by count).
+  Reader<Pose> second(*p, "suite/pose", qos::kState);
+  Reader<Pose> third(*p, "suite/pose", qos::kState);
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(writer.matched(), 3);
 }
 
 TEST(BusIntraProcess, OtherParticipantsReadAndWriteThroughDds) {

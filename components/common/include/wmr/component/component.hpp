@@ -180,10 +180,19 @@ bus::EventHandler writer_watch(const Context& ctx, std::string topic, std::strin
 /// file), empty when done; on an error the old file stays.
 std::string replace_file(const std::string& path, std::string_view text);
 
-/// The participant of `options` (bus::make_participant with its loopback default).
-/// @throws what bus::make_participant throws.
+/// The participant of `options` (bus::make_participant with its loopback default). Composed
+/// (enable_composition()): the process's one intra-process participant, made by the first
+/// component from its options.
+/// @throws what bus::make_participant throws; composed, std::invalid_argument when `options`
+///         name another backend, domain, profile, QoS file or allowed address than the first
+///         component's, or DDS Security (one identity per process is not supported).
 std::shared_ptr<bus::Participant> make_participant(const CommonOptions& options,
                                                    std::string_view name);
+
+/// wmr-compose: the components that run_main() starts from now on in this process share one
+/// participant with intra-process delivery (docs/DEPLOYMENT.md, "Several components in one
+/// process"). Call before the first run_main().
+void enable_composition();
 
 /// Installs the SIGINT/SIGTERM handlers (idempotent).
 void install_stop_handlers();

@@ -1,0 +1,126 @@
+// wmr-compose: several components in one process, sharing one participant with intra-process
+// delivery (bus::ParticipantOptions::intra_process): a sample goes from writer to reader as the
+// plain struct, in the writer's thread, without serialization or a network hop; DDS carries what
+// the other processes read and write. Nothing in the components changes: each runs its own main
+// (the one of wmr-<name>) on its own thread with its own command line.
+//
+//   wmr-compose COMPONENT [ARGS...] [-- COMPONENT [ARGS...]]...
+//   e.g. wmr-compose odometry --mode lockstep -- planner --mode lockstep -- controller --mode
+//   lockstep
+//
+// COMPONENT: robot, odometry, planner, controller, supervisor, recorder. A SIGINT/SIGTERM stops
+// them all. The process ends when every component has ended. The end of the supervisor (the end
+// of the task: the launcher's exit_with) stops the others, as the launcher stops the other
+// processes; so does a component that fails on its configuration (exit code 2). Exit code: the
+// largest of theirs.
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <string_view>
+#include <thread>
+#include <vector>
+
+#include "controller_app.hpp"
+#include "odometry_app.hpp"
+#include "planner_app.hpp"
+#include "recorder_app.hpp"
+#include "robot_app.hpp"
+#include "supervisor.hpp"
+#include "wmr/component/component.hpp"
+
+namespace {
+
+struct Known {
+  std::string_view name;
+  int (*main)(int, char**);
+};
+constexpr Known kComponents[] = {
+    {"robot", wmr::robot_app::main},       {"odometry", wmr::odometry_app::main},
+    {"planner", wmr::planner_app::main},   {"controller", wmr::controller_app::main},
+    {"supervisor", wmr::supervisor::main}, {"recorder", wmr::recorder_app::main},
+};
+
+std::string known_names() {
+  std::string s;
+  for (const auto& k : kComponents) s += (s.empty() ? "" : ", ") + std::string(k.name);
+  return s;
+}
+
+struct Member {
+  const Known* kind = nullptr;
+  std::vector<std::string> args;  ///< argv[0] = "wmr-<name>"
+  int rc = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
+    std::fprintf(argc < 2 ? stderr : stdout,
+                 "wmr-compose: several components in one process, with intra-process delivery\n"
+                 "usage: wmr-compose COMPONENT [ARGS...] [-- COMPONENT [ARGS...]]...\n"
+                 "COMPONENT: %s; ARGS: its own options (wmr-COMPONENT --help)\n",
+                 known_names().c_str());
+    return argc < 2 ? 2 : 0;
+  }
+  std::vector<Member> members;
+  bool start = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a = argv[i];
+    if (a == "--") {
+      if (start) {
+        std::fprintf(stderr, "wmr-compose: argument %d: '--' with no component before it\n", i);
+        return 2;
+      }
+      start = true;
+      continue;
+    }
+    if (start) {
+      const Known* kind = nullptr;
+      for (const auto& k : kComponents) kind = k.name == a ? &k : kind;
+      if (kind == nullptr) {
+        std::fprintf(stderr,
+                     "wmr-compose: argument %d: unknown component '%s'; expected one of: %s\n", i,
+                     argv[i], known_names().c_str());
+        return 2;
+      }
+      for (const auto& m : members) {
+        if (m.kind == kind) {
+          std::fprintf(stderr,
+                       "wmr-compose: '%s' twice: a component runs once per process (the "
+                       "controller serves several robots with --robot)\n",
+                       argv[i]);
+          return 2;
+        }
+      }
+      members.push_back({kind, {"wmr-" + std::string(a)}, 0});
+      start = false;
+      continue;
+    }
+    members.back().args.emplace_back(a);
+  }
+  if (start && !members.empty()) {
+    std::fprintf(stderr, "wmr-compose: a '--' at the end, with no component after it\n");
+    return 2;
+  }
+  wmr::component::install_stop_handlers();
+  wmr::component::enable_composition();
+  std::vector<std::thread> threads;
+  threads.reserve(members.size());
+  for (auto& m : members) {
+    threads.emplace_back([&m] {
+      std::vector<char*> av;
+      for (auto& s : m.args) av.push_back(s.data());
+      av.push_back(nullptr);
+      m.rc = m.kind->main(static_cast<int>(m.args.size()), av.data());
+      if (m.rc == 2 || m.kind->name == "supervisor") wmr::component::request_stop();
+    });
+  }
+  int rc = 0;
+  for (std::size_t i = 0; i < threads.size(); ++i) {
+    threads[i].join();
+    rc = std::max(rc, members[i].rc);
+  }
+  return rc;
+}

@@ -4,15 +4,16 @@
 // the other processes read and write. Nothing in the components changes: each runs its own main
 // (the one of wmr-<name>) on its own thread with its own command line.
 //
-//   wmr-compose COMPONENT [ARGS...] [-- COMPONENT [ARGS...]]...
+//   wmr-compose [--exit-with COMPONENT] COMPONENT [ARGS...] [-- COMPONENT [ARGS...]]...
 //   e.g. wmr-compose odometry --mode lockstep -- planner --mode lockstep -- controller --mode
 //   lockstep
 //
 // COMPONENT: robot, odometry, planner, controller, supervisor, recorder. A SIGINT/SIGTERM stops
 // them all. The process ends when every component has ended. The end of the supervisor (the end
-// of the task: the launcher's exit_with) stops the others, as the launcher stops the other
-// processes; so does a component that fails on its configuration (exit code 2). Exit code: the
-// largest of theirs.
+// of the task), or of the --exit-with component (the deployment's exit_with), stops the others,
+// as the launcher stops the other processes; so does a component that fails on its
+// configuration (exit code 2). Exit code: with --exit-with, that component's, unless another
+// failed harder (2 or more); without, the largest of theirs.
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -59,14 +60,21 @@ int main(int argc, char** argv) {
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
     std::fprintf(argc < 2 ? stderr : stdout,
                  "wmr-compose: several components in one process, with intra-process delivery\n"
-                 "usage: wmr-compose COMPONENT [ARGS...] [-- COMPONENT [ARGS...]]...\n"
+                 "usage: wmr-compose [--exit-with COMPONENT] COMPONENT [ARGS...] "
+                 "[-- COMPONENT [ARGS...]]...\n"
                  "COMPONENT: %s; ARGS: its own options (wmr-COMPONENT --help)\n",
                  known_names().c_str());
     return argc < 2 ? 2 : 0;
   }
   std::vector<Member> members;
   bool start = true;
-  for (int i = 1; i < argc; ++i) {
+  std::string_view ends_all = "supervisor";
+  int first = 1;
+  if (argc > 2 && std::strcmp(argv[1], "--exit-with") == 0) {
+    ends_all = argv[2];
+    first = 3;
+  }
+  for (int i = first; i < argc; ++i) {
     const std::string_view a = argv[i];
     if (a == "--") {
       if (start) {
@@ -100,7 +108,18 @@ int main(int argc, char** argv) {
     }
     members.back().args.emplace_back(a);
   }
-  if (start && !members.empty()) {
+  if (std::none_of(std::begin(kComponents), std::end(kComponents),
+                   [&](const Known& k) { return k.name == ends_all; })) {
+    std::fprintf(stderr, "wmr-compose: --exit-with '%s': expected one of: %s\n",
+                 std::string(ends_all).c_str(), known_names().c_str());
+    return 2;
+  }
+  if (members.empty()) {
+    std::fprintf(stderr, "wmr-compose: no component given; expected one of: %s\n",
+                 known_names().c_str());
+    return 2;
+  }
+  if (start) {
     std::fprintf(stderr, "wmr-compose: a '--' at the end, with no component after it\n");
     return 2;
   }
@@ -109,18 +128,19 @@ int main(int argc, char** argv) {
   std::vector<std::thread> threads;
   threads.reserve(members.size());
   for (auto& m : members) {
-    threads.emplace_back([&m] {
+    threads.emplace_back([&m, ends_all] {
       std::vector<char*> av;
       for (auto& s : m.args) av.push_back(s.data());
       av.push_back(nullptr);
       m.rc = m.kind->main(static_cast<int>(m.args.size()), av.data());
-      if (m.rc == 2 || m.kind->name == "supervisor") wmr::component::request_stop();
+      if (m.rc == 2 || m.kind->name == ends_all) wmr::component::request_stop();
     });
   }
   int rc = 0;
   for (std::size_t i = 0; i < threads.size(); ++i) {
     threads[i].join();
-    rc = std::max(rc, members[i].rc);
+    const bool counts = first == 1 || members[i].kind->name == ends_all || members[i].rc >= 2;
+    if (counts) rc = std::max(rc, members[i].rc);
   }
   return rc;
 }

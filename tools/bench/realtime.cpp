@@ -10,6 +10,7 @@
 //   wmr-bench-realtime [--task deploy/tasks/eight_matched.yaml] [--cycles 2000]
 //                      [--profile ideal|supermario] [--backend fastdds|cyclonedds] [--set k=v]...
 //                      [--domain N] [--json] [--no-recorder] [--log FILE]
+//                      [--compose GROUP=NAME,NAME,...]... [--realtime NAME:SETTINGS]...
 //
 // The run ends when the robot has run --cycles periods after its first accepted command
 // (wmr-robot --max-served-periods; it is the deployment's exit_with): the periods before, while
@@ -52,6 +53,8 @@ struct Options {
   bool json = false;
   bool no_recorder = false;
   std::string log_file;
+  std::vector<std::string> compose;   ///< --compose GROUP=a,b (wmr-compose)
+  std::vector<std::string> realtime;  ///< --realtime NAME:sched_fifo=P,cpus=A+B,mlockall
 };
 
 wmr::launch::Deployment make_deployment(const Options& o, const wmr::task::Plan& plan,
@@ -146,7 +149,9 @@ int run(const Options& o) {
   std::vector<wmr::launch::ProcessStats> stats;
   lo.stats = &stats;
 
-  const auto d = make_deployment(o, plan, dir);
+  auto d = make_deployment(o, plan, dir);
+  wmr::launch::compose(d, o.compose);
+  wmr::launch::set_realtime(d, o.realtime);  // by process: a group's name after --compose
   std::cerr << "wmr bench realtime: " << plan.name << ", profile " << o.profile << ", "
             << (o.backend.empty() ? "default backend" : o.backend) << ", period "
             << config.period_s * 1e3 << " ms, " << o.cycles << " cycles (~"
@@ -283,6 +288,12 @@ int main(int argc, char** argv) {
                  "DDS Security for every component: a folder of tools/wmr security init");
   app.add_flag("--no-recorder", o.no_recorder, "leave the recorder out of the deployment");
   app.add_option("--log", o.log_file, "keep the components' log lines in FILE");
+  app.add_option("--compose", o.compose,
+                 "GROUP=NAME,NAME,...: these components in one process (wmr-compose, "
+                 "intra-process delivery); repeatable");
+  app.add_option("--realtime", o.realtime,
+                 "NAME:sched_fifo=P,cpus=A+B,mlockall: real-time settings of a process (a "
+                 "component, or a --compose group); repeatable");
   CLI11_PARSE(app, argc, argv);
   try {
     return run(o);

@@ -466,6 +466,7 @@ void group_processes(Deployment& d) {
       auto [e, inserted] = p.env.emplace(k, v);
       agree(inserted || e->second == v, "env " + k);
     }
+    if (c.exit_with) p.args.insert(p.args.begin(), {"--exit-with", kind});
     p.exit_with = p.exit_with || c.exit_with;
     for (const int code : c.ok_exit) {
       if (std::find(p.ok_exit.begin(), p.ok_exit.end(), code) == p.ok_exit.end()) {

@@ -62,6 +62,26 @@ done
 # A typo in a level or a mode is not silently something else.
 refused --log-level "inof" "trace|debug" -- "$BIN/wmr-robot" --log-level inof
 
+# wmr-compose and --compose/--realtime: an unknown component, a bad group or setting is named.
+refused component "nobody" "expected one of: robot, odometry" -- "$BIN/wmr-compose" nobody --mode lockstep
+refused component "robot" "runs once per process" -- "$BIN/wmr-compose" robot -- robot
+refused --exit-with "nobody" "expected one of" -- "$BIN/wmr-compose" --exit-with nobody planner
+refused --compose "g=robot,nobody" "no component 'nobody'" -- "$BIN/wmr-run" "$TASK" --compose g=robot,nobody
+refused --realtime "robot:sched_fifo=0" "expected 1..99" -- "$BIN/wmr-bench-realtime" --cycles 10 --realtime robot:sched_fifo=0
+for c in "" "robot --" "-- robot"; do
+  # shellcheck disable=SC2086
+  out="$(timeout 10 "$BIN/wmr-compose" $c 2>&1)"; rc=$?
+  if [[ $rc -ne 2 || "$out" != *"wmr-compose"* ]]; then
+    echo "FAIL: wmr-compose '$c': exit $rc (expected 2 with a reason): $out" >&2
+    failures=$((failures + 1))
+  fi
+done
+# One identity per process: DDS Security in a composed process is refused, naming it.
+out="$(timeout 20 env WMR_DOMAIN=231 "$BIN/wmr-compose" planner --secure /nonexistent 2>&1)"; rc=$?
+if [[ $rc -ne 2 || "$out" != *"DDS Security in a composed process is not supported"* ]]; then
+  echo "FAIL: wmr-compose planner --secure: exit $rc: $out" >&2; failures=$((failures + 1))
+fi
+
 # A period whose frames the 4800 bit/s radio cannot carry (every command would arrive stale):
 # refused, naming both numbers.
 out="$("$BIN/wmr-sim" forward_parking --law dfl_posture --profile supermario --set period_s=0.01 --json 2>&1)"

@@ -195,4 +195,25 @@ sed 's/    host: desk/    host: lab/' "$WORK/hosts.yaml" > "$WORK/nohost.yaml"
 out="$("$BIN/wmr-launch" "$WORK/nohost.yaml" --check 2>&1)"; rc=$?
 [[ $rc -eq 2 ]] && grep -q "nohost.yaml:8: probe.host 'lab' is not one of the hosts" <<<"$out" ||
   fail "a component on an unknown host: exit $rc: $out"
+# Real-time settings: the child runs SCHED_FIFO on the CPUs given, and is told to lock its memory.
+# (Root only: without CAP_SYS_NICE the component does not start, and the line says why.)
+cat > "$WORK/rt.yaml" <<'YAML'
+components:
+  - name: rt
+    executable: sh
+    args: ["-c", "chrt -p $$; taskset -cp $$; echo mlock=$WMR_MLOCKALL"]
+    exit_with: true
+    realtime: {sched_fifo: 7, cpus: [0], mlockall: true}
+YAML
+out="$("$BIN/wmr-launch" "$WORK/rt.yaml" 2>&1)"; rc=$?
+echo "$out"
+if [[ $(id -u) -eq 0 ]]; then
+  [[ $rc -eq 0 ]] || fail "realtime settings: exit $rc"
+  grep -q "scheduling policy: SCHED_FIFO" <<<"$out" || fail "not SCHED_FIFO: $out"
+  grep -q "scheduling priority: 7" <<<"$out" || fail "not priority 7: $out"
+  grep -q "affinity list: 0$" <<<"$out" || fail "not on CPU 0 alone: $out"
+  grep -q "mlock=1" <<<"$out" || fail "WMR_MLOCKALL not set: $out"
+else
+  grep -q "needs root, CAP_SYS_NICE" <<<"$out" || fail "no reason for the refused SCHED_FIFO: $out"
+fi
 echo OK

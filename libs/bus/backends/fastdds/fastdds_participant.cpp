@@ -331,6 +331,18 @@ class FastParticipant final : public Participant,
   std::vector<std::string> reader_profiles_;
 };
 
+/// A match or unmatch. `local`: of an endpoint of this participant, which an ignore_local
+/// endpoint leaves out of its count and its events (the intra-process layer delivers to it).
+void matched(internal::EndpointState& state, bool local, std::int32_t& local_matched,
+             std::int32_t current, std::int32_t change, std::int32_t total) {
+  if (local) local_matched += change;
+  state.matched = current - local_matched;
+  if (!local) {
+    state.emit(internal::event(EventKind::kMatched, current - local_matched, change,
+                               static_cast<std::uint32_t>(total)));
+  }
+}
+
 template <class T>
 class FastWriter final : public detail::WriterBackend, private dds::DataWriterListener {
  public:
@@ -368,16 +380,8 @@ class FastWriter final : public detail::WriterBackend, private dds::DataWriterLi
 
  private:
   void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& s) override {
-    // ignore_local: readers of this participant are left out of the count (and their samples
-    // are delivered by the intra-process layer, theirs dropped at take).
-    if (ignore_local_ && participant_->is_local(s.last_subscription_handle)) {
-      local_matched_ += s.current_count_change;
-      state_.matched = s.current_count - local_matched_;
-      return;
-    }
-    state_.matched = s.current_count - local_matched_;
-    state_.emit(internal::event(EventKind::kMatched, state_.matched.load(), s.current_count_change,
-                                static_cast<std::uint32_t>(s.total_count)));
+    matched(state_, ignore_local_ && participant_->is_local(s.last_subscription_handle),
+            local_matched_, s.current_count, s.current_count_change, s.total_count);
   }
   void on_offered_deadline_missed(dds::DataWriter*,
                                   const dds::OfferedDeadlineMissedStatus& s) override {
@@ -486,14 +490,8 @@ class FastReader final : public detail::ReaderBackend, private dds::DataReaderLi
 
   void on_data_available(dds::DataReader*) override { data_.invoke(); }
   void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) override {
-    if (ignore_local_ && participant_->is_local(s.last_publication_handle)) {
-      local_matched_ += s.current_count_change;
-      state_.matched = s.current_count - local_matched_;
-      return;
-    }
-    state_.matched = s.current_count - local_matched_;
-    state_.emit(internal::event(EventKind::kMatched, state_.matched.load(), s.current_count_change,
-                                static_cast<std::uint32_t>(s.total_count)));
+    matched(state_, ignore_local_ && participant_->is_local(s.last_publication_handle),
+            local_matched_, s.current_count, s.current_count_change, s.total_count);
   }
   void on_requested_deadline_missed(dds::DataReader*,
                                     const dds::RequestedDeadlineMissedStatus& s) override {

@@ -67,6 +67,7 @@ refused component "nobody" "expected one of: robot, odometry" -- "$BIN/wmr-compo
 refused component "robot" "runs once per process" -- "$BIN/wmr-compose" robot -- robot
 refused --exit-with "nobody" "expected one of" -- "$BIN/wmr-compose" --exit-with nobody planner
 refused --compose "g=robot,nobody" "no component 'nobody'" -- "$BIN/wmr-run" "$TASK" --compose g=robot,nobody
+refused --backend-of "robt=cyclonedds" "no such process" -- "$BIN/wmr-run" "$TASK" --backend-of robt=cyclonedds
 refused --realtime "robot:sched_fifo=0" "expected 1..99" -- "$BIN/wmr-bench-realtime" --cycles 10 --realtime robot:sched_fifo=0
 for c in "" "robot --" "-- robot"; do
   # shellcheck disable=SC2086

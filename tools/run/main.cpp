@@ -312,6 +312,18 @@ int run(Options& o) {
     std::cerr << "wmr run: " << e.what() << "\n";
     return 2;
   }
+  for (const auto& [name, backend] : lo.backend_of) {
+    if (std::none_of(d.components.begin(), d.components.end(),
+                     [&](const auto& c) { return c.name == name; })) {
+      std::string names;
+      for (const auto& c : d.components) names += (names.empty() ? "" : ", ") + c.name;
+      std::cerr << "wmr run: --backend-of '" << name << "=" << backend
+                << "': no such process (a composed component takes its process's backend); "
+                   "expected one of: "
+                << names << "\n";
+      return 2;
+    }
+  }
 
   // --hosts netns: a namespace per host, removed on every way out of this function.
   std::optional<wmr::launch::NetnsSet> netns;

@@ -211,7 +211,7 @@ EOF
     grep "robot .*watchdog stops" "$WORK/err"
     [[ $RC -eq 0 ]] || fail "after 1 s without its link the run exited with $RC: $(tail -n 30 "$WORK/err")"
     [[ "$(json_field "$WORK/run.json" ok)" == True ]] || fail "the run did not reach its goal"
-    stops="$(grep -o "watchdog stops [0-9]*" "$WORK/err" | tail -n 1 | awk '{print $3}')"
+    stops="$(grep -o "watchdog stops [0-9][0-9]*" "$WORK/err" | tail -n 1 | awk '{print $3}')"
     [[ -n "$stops" && "$stops" -ge 1 ]] ||
       fail "the robot's watchdog never stopped the wheels during the outage (stops: '$stops')"
     no_leftovers "after the link outage"
@@ -240,7 +240,7 @@ EOF
     [[ $RC -eq 1 ]] || fail "over 4800 bit/s the run exited with $RC, expected 1 (a failed run)"
     grep -qE "supervisor .*(not discovered: robot \(on host robot\)|timed out \(--wall-timeout-s\))" \
       "$WORK/err" || fail "the supervisor did not say why the run failed: $(tail -n 20 "$WORK/err")"
-    stops="$(grep -o "watchdog stops [0-9]*" "$WORK/err" | tail -n 1 | awk '{print $3}')"
+    stops="$(grep -o "watchdog stops [0-9][0-9]*" "$WORK/err" | tail -n 1 | awk '{print $3}')"
     [[ -n "$stops" && "$stops" -ge 1 ]] || fail "the robot's watchdog never stopped the wheels"
     no_leftovers "after the radio case"
     ;;

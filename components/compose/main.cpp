@@ -11,9 +11,10 @@
 // COMPONENT: robot, odometry, planner, controller, supervisor, recorder. A SIGINT/SIGTERM stops
 // them all. The process ends when every component has ended. The end of the supervisor (the end
 // of the task), or of the --exit-with component (the deployment's exit_with), stops the others,
-// as the launcher stops the other processes; so does a component that fails on its
-// configuration (exit code 2). Exit code: with --exit-with, that component's, unless another
-// failed harder (2 or more); without, the largest of theirs.
+// as the launcher stops the other processes; so does any component that ends with a non-zero
+// code. Exit code: without --exit-with, the largest of theirs; with it, the largest of that
+// component's, of those that failed before the run's end, and of those that failed hard (2 or
+// more) when stopped by it.
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -52,6 +53,7 @@ struct Member {
   const Known* kind = nullptr;
   std::vector<std::string> args;  ///< argv[0] = "wmr-<name>"
   int rc = 0;
+  bool before_end = false;  ///< it ended before the run's end was requested
 };
 
 }  // namespace
@@ -133,14 +135,19 @@ int main(int argc, char** argv) {
       for (auto& s : m.args) av.push_back(s.data());
       av.push_back(nullptr);
       m.rc = m.kind->main(static_cast<int>(m.args.size()), av.data());
-      if (m.rc == 2 || m.kind->name == ends_all) wmr::component::request_stop();
+      // Ended on its own, not stopped by the end of the run (or a signal).
+      m.before_end = !wmr::component::stop_requested();
+      if (m.rc != 0 || m.kind->name == ends_all) wmr::component::request_stop();
     });
   }
   int rc = 0;
   for (std::size_t i = 0; i < threads.size(); ++i) {
     threads[i].join();
-    const bool counts = first == 1 || members[i].kind->name == ends_all || members[i].rc >= 2;
-    if (counts) rc = std::max(rc, members[i].rc);
+    const Member& m = members[i];
+    // A member that failed before the end counts; one stopped by the end only if it failed hard.
+    const bool counts =
+        first == 1 || m.kind->name == ends_all || m.rc >= 2 || (m.before_end && m.rc != 0);
+    if (counts) rc = std::max(rc, m.rc);
   }
   return rc;
 }

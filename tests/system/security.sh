@@ -134,15 +134,20 @@ mixed)
 control)
   # The topics the robot waits for readers of (clock, encoders) are left out: a plain intruder
   # reading them would be counted as one of the components the robot waits for.
-  "${INTRUDER[@]}" --mode lockstep --command \
+  "${INTRUDER[@]}" --mode lockstep --command --burst 50 \
     --topics wheel_cmd,pose,reference,control_state,task,task_status,robot_status,ground_truth &
   INTRUDER_PID=$!
-  "$BIN/wmr-run" "$TASKS/eight_matched.yaml" --mode lockstep --profile supermario --domain "$DOMAIN" \
-    --json --quiet > "$WORK/run.json" 2> "$WORK/run.err"
-  echo "plain run with the intruder: exit $?"
+  # The intruder's NaN commands (seq 0, 1, 2, …) drive the plain robot through periods the
+  # controller has not answered; the planner, which serves the newest clock, may then never give
+  # the reference the controller waits for, and the run would last until the supervisor's wall
+  # time-out. The run is stopped after 30 s at most (SIGINT); the robot's report says what it
+  # refused either way.
+  timeout -s INT 30 "$BIN/wmr-run" "$TASKS/eight_matched.yaml" --mode lockstep --profile supermario \
+    --domain "$DOMAIN" --quiet --record "$WORK/plain.db" > /dev/null 2> "$WORK/run.err"
+  echo "plain run with the intruder: exit $? (a compromised plain run may fail or be stopped)"
   stop_intruder || fail "the intruder exited with $?"
   received=$(json "$WORK/intruder.json" "j['received_total']")
-  non_finite=$(json "$WORK/run.json" "j['guard']['non_finite']")
+  non_finite=$(json "$WORK/plain.robot.json" "j['commands']['non_finite']")
   echo "plain run: the intruder received $received samples; the robot refused $non_finite non-finite commands"
   [[ "$received" -gt 0 ]] || fail_keep "the intruder received nothing of a plain run: the lockstep cases prove nothing"
   [[ "$non_finite" -gt 0 ]] || fail_keep "the intruder's commands did not reach the plain robot: the lockstep cases prove nothing"

@@ -36,6 +36,7 @@ struct Options {
   std::string out;
   std::vector<std::string> topics;  ///< suffixes to subscribe to; empty: every topic
   bool command = false;
+  int burst = 1;
   double seconds = 0.0;  ///< 0: until stopped
 };
 
@@ -51,6 +52,10 @@ int main(int argc, char** argv) {
                        "subscribe to these topic suffixes only (comma-separated; default all)")
             ->delimiter(',');
         app.add_flag("--command", o.command, "publish NaN wheel commands every 10 ms");
+        app.add_option("--burst", o.burst,
+                       "--command: this many commands (consecutive seq) every 10 ms, to keep ahead "
+                       "of a lockstep robot")
+            ->check(CLI::Range(1, 1000));
         app.add_option("--seconds", o.seconds, "stop after S seconds (0: at SIGINT/SIGTERM)")
             ->check(CLI::Range(0.0, 3600.0));
       },
@@ -95,7 +100,7 @@ int main(int argc, char** argv) {
               std::chrono::steady_clock::now() - start > std::chrono::duration<double>(o.seconds)) {
             break;
           }
-          if (writer) {
+          for (int b = 0; writer && b < o.burst; ++b) {
             bus::WheelCommand c;
             c.robot = bus::BoundedString<32>(ctx.options.robot);
             c.seq = static_cast<std::uint32_t>(sent);

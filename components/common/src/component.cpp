@@ -4,6 +4,8 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <sys/mman.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -409,10 +411,21 @@ int run_main(std::string_view component, int argc, char** argv,
   log->set_level(spdlog::level::from_str(ctx.options.log_level));
   ctx.log = log;
   try {
-    if (env_or("WMR_MLOCKALL", "") == "1" && ::mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
-      throw std::invalid_argument(std::string("WMR_MLOCKALL=1 (realtime.mlockall): mlockall: ") +
-                                  std::strerror(errno) +
-                                  " (needs root, CAP_IPC_LOCK or a memlock limit: ulimit -l)");
+    if (env_or("WMR_MLOCKALL", "") == "1") {
+      // With a finite memlock limit (and no CAP_IPC_LOCK) mlockall succeeds and later
+      // allocations fail mid-run: refuse it now instead.
+      rlimit limit{};
+      if (::geteuid() != 0 &&
+          (::getrlimit(RLIMIT_MEMLOCK, &limit) != 0 || limit.rlim_cur != RLIM_INFINITY)) {
+        throw std::invalid_argument(
+            "WMR_MLOCKALL=1 (realtime.mlockall): the memlock limit is finite (ulimit -l); every "
+            "page of the process would have to fit in it: run as root, or with ulimit -l "
+            "unlimited");
+      }
+      if (::mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+        throw std::invalid_argument(std::string("WMR_MLOCKALL=1 (realtime.mlockall): mlockall: ") +
+                                    std::strerror(errno) + " (needs root or CAP_IPC_LOCK)");
+      }
     }
     for (const auto& r : multi_robot ? ctx.options.robots : std::vector{ctx.options.robot}) {
       if (!bus::is_valid_robot_name(r)) {

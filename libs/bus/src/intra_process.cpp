@@ -23,6 +23,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <unordered_map>
 #include <vector>
 
@@ -79,8 +80,9 @@ Ops ops_for(MessageKind kind) {
 struct Held {
   std::shared_ptr<const void> message;  ///< the plain struct of the topic's kind
   std::int64_t source_timestamp_ns = 0;
-  SteadyClock::time_point written;
+  std::optional<SteadyClock::time_point> expires;  ///< by the writer's lifespan; none: never
   std::string key;
+  std::uint64_t seq = 0;  ///< the writer's count of its samples, from 1
 };
 
 /// Samples in arrival order, keep last `depth` per instance (depth = max: keep all).
@@ -123,13 +125,19 @@ std::size_t history_depth(const QosProfile& q) {
              : static_cast<std::size_t>(std::max(1, q.depth));
 }
 
-/// DDS's request/offer rule for the two policies that decide delivery here.
+/// DDS's request/offer rule: reliability, durability, deadline and liveliness (a reader asks for
+/// at most what the writer offers; infinite is the largest period).
 bool compatible(const QosProfile& writer, const QosProfile& reader) {
+  constexpr auto kInfinite = std::chrono::nanoseconds::max();
   const bool reliability = reader.reliability == QosProfile::Reliability::kBestEffort ||
                            writer.reliability == QosProfile::Reliability::kReliable;
   const bool durability = reader.durability == QosProfile::Durability::kVolatile ||
                           writer.durability == QosProfile::Durability::kTransientLocal;
-  return reliability && durability;
+  const bool deadline = reader.deadline.value_or(kInfinite) >= writer.deadline.value_or(kInfinite);
+  const bool liveliness =
+      static_cast<int>(reader.liveliness) <= static_cast<int>(writer.liveliness) &&
+      reader.lease.value_or(kInfinite) >= writer.lease.value_or(kInfinite);
+  return reliability && durability && deadline && liveliness;
 }
 
 /// A local reader's side that writers see.
@@ -162,7 +170,7 @@ class LocalQueue {
   bool take_local(void* message, SampleInfo& info) {
     const std::lock_guard lock(mutex_);
     while (auto h = queue_.pop()) {
-      if (qos_.lifespan && SteadyClock::now() - h->written > *qos_.lifespan) continue;
+      if (h->expires && SteadyClock::now() > *h->expires) continue;
       ops_.assign(message, h->message.get());
       info.source_timestamp_ns = h->source_timestamp_ns;
       return true;
@@ -174,64 +182,148 @@ class LocalQueue {
     std::unique_lock lock(mutex_);
     return ready_.wait_for(lock, timeout, [&] { return !queue_.empty() || dds_pending_; });
   }
+  /// Replaces the data handler; waits for a run of the old one to end.
   void set_handler(std::function<void()> h) {
     const std::lock_guard lock(handler_mutex_);
     handler_ = std::move(h);
   }
-  /// Runs the data handler, or has the thread running it run it once more: never waits for it.
+  /// Runs the data handler, or, when it runs already (on any thread, this one too: a handler
+  /// that writes), has that run go once more. Never waits for it: one run at a time.
   void invoke_handler() {
-    again_.store(true);
+    int state = run_.load();
+    for (;;) {
+      if (state == kIdle) {
+        if (run_.compare_exchange_weak(state, kRunning)) break;
+      } else if (state == kAgain || run_.compare_exchange_weak(state, kAgain)) {
+        return;
+      }
+    }
     for (;;) {
       {
-        const std::unique_lock lock(handler_mutex_, std::try_to_lock);
-        if (!lock.owns_lock()) return;  // its holder runs it again (again_)
-        while (again_.exchange(false)) {
-          if (handler_) handler_();
-        }
+        const std::lock_guard lock(handler_mutex_);
+        if (handler_) handler_();
       }
-      if (!again_.load()) return;  // set after the loop, before the unlock: once more
+      int running = kRunning;
+      if (run_.compare_exchange_strong(running, kIdle)) return;
+      run_.store(kRunning);  // it was kAgain: data came meanwhile
     }
   }
   [[nodiscard]] const QosProfile& qos() const { return qos_; }
 
  private:
+  static constexpr int kIdle = 0, kRunning = 1, kAgain = 2;
   QosProfile qos_;
   Ops ops_;
   std::mutex mutex_;
   std::condition_variable ready_;
   InstanceQueue queue_;
   bool dds_pending_ = false;
-  std::recursive_mutex handler_mutex_;  ///< held while the handler runs (recursive: it may write)
+  std::mutex handler_mutex_;  ///< held while the handler runs
   std::function<void()> handler_;
-  std::atomic<bool> again_{false};  ///< data came: the handler has to run (once more)
+  std::atomic<int> run_{kIdle};
 };
 
-/// A local writer's side that late readers see: its transient-local history.
-class LocalHistory {
+/// A local writer: its transient-local history (for late local readers, and what it did not
+/// send to DDS yet), its DDS writer, and the user's event handler. Shared with the participant's
+/// flusher thread, which sends the held samples once another participant's reader matched.
+struct WriterCore {
+  WriterCore(std::unique_ptr<detail::WriterBackend> d, QosProfile q, Ops o)
+      : dds(std::move(d)), qos(std::move(q)), ops(o), history(history_depth(qos)) {}
+
+  std::unique_ptr<detail::WriterBackend> dds;
+  const QosProfile qos;
+  const Ops ops;
+  /// Keep-all transient local: held back from DDS while no other participant reads it.
+  [[nodiscard]] bool holds() const {
+    return qos.durability == QosProfile::Durability::kTransientLocal &&
+           qos.history == QosProfile::History::kKeepAll;
+  }
+
+  std::mutex history_mutex;  ///< history, next_seq (taken under the topic's lock)
+  InstanceQueue history;
+  std::uint64_t next_seq = 1;
+
+  std::mutex dds_mutex;    ///< the order of DDS writes, sent
+  std::uint64_t sent = 0;  ///< samples with seq ≤ sent went to DDS (or were not for it)
+  bool held = false;       ///< samples after `sent` are kept for DDS
+
+  std::mutex event_mutex;
+  EventHandler user_events;
+
+  /// Writes to DDS, in order, the kept samples after `sent` (a reader of another participant
+  /// matched). Under dds_mutex. A failure leaves the rest held for the next try.
+  WriteResult send_held() noexcept {
+    std::vector<Held> kept;
+    try {
+      const std::lock_guard lock(history_mutex);
+      for (const Held& h : history.items()) {
+        if (h.seq > sent) kept.push_back(h);
+      }
+    } catch (const std::bad_alloc&) {
+      return WriteResult::kError;
+    }
+    for (const Held& h : kept) {
+      if (const WriteResult r = dds->write(h.message.get()); r != WriteResult::kOk) return r;
+      sent = h.seq;
+    }
+    held = false;
+    return WriteResult::kOk;
+  }
+};
+
+/// The participant's thread that sends held samples when a writer's remote reader matched (a
+/// DDS event arrives on a middleware thread, where writing could deadlock the vendor).
+class Flusher {
  public:
-  explicit LocalHistory(QosProfile qos) : qos_(std::move(qos)), history_(history_depth(qos_)) {}
-  void keep(const Held& h) {
-    if (qos_.durability != QosProfile::Durability::kTransientLocal) return;
-    const std::lock_guard lock(mutex_);
-    history_.push(h);
+  Flusher() : thread_([this] { loop(); }) {}
+  ~Flusher() {
+    {
+      const std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
   }
-  [[nodiscard]] std::vector<Held> copy() const {
-    const std::lock_guard lock(mutex_);
-    return {history_.items().begin(), history_.items().end()};
+  Flusher(const Flusher&) = delete;
+  Flusher& operator=(const Flusher&) = delete;
+  void request(std::weak_ptr<WriterCore> w) {
+    {
+      const std::lock_guard lock(mutex_);
+      due_.push_back(std::move(w));
+    }
+    wake_.notify_all();
   }
-  [[nodiscard]] const QosProfile& qos() const { return qos_; }
 
  private:
-  QosProfile qos_;
-  mutable std::mutex mutex_;
-  InstanceQueue history_;
+  void loop() {
+    std::unique_lock lock(mutex_);
+    for (;;) {
+      wake_.wait(lock, [&] { return stop_ || !due_.empty(); });
+      if (stop_) return;
+      std::vector<std::weak_ptr<WriterCore>> due;
+      due.swap(due_);
+      lock.unlock();
+      for (auto& w : due) {
+        if (auto core = w.lock()) {
+          const std::lock_guard dds_lock(core->dds_mutex);
+          if (core->held && core->dds->status().matched > 0) (void)core->send_held();
+        }
+      }
+      lock.lock();
+    }
+  }
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::vector<std::weak_ptr<WriterCore>> due_;
+  bool stop_ = false;
+  std::thread thread_;  ///< last: started once the rest exists
 };
 
 /// The local endpoints of one topic.
 struct TopicEntry {
   std::mutex mutex;
   std::vector<std::shared_ptr<LocalQueue>> readers;
-  std::vector<std::shared_ptr<LocalHistory>> writers;
+  std::vector<std::shared_ptr<WriterCore>> writers;
 };
 
 class IntraParticipant;
@@ -239,92 +331,105 @@ class IntraParticipant;
 class IntraWriter final : public detail::WriterBackend {
  public:
   IntraWriter(std::shared_ptr<IntraParticipant> p, std::shared_ptr<TopicEntry> topic,
-              std::unique_ptr<detail::WriterBackend> dds, QosProfile qos, Ops ops)
+              std::shared_ptr<Flusher> flusher, std::unique_ptr<detail::WriterBackend> dds,
+              QosProfile qos, Ops ops)
       : participant_(std::move(p)),
         topic_(std::move(topic)),
-        dds_(std::move(dds)),
-        history_(std::make_shared<LocalHistory>(std::move(qos))),
-        ops_(ops) {
+        core_(std::make_shared<WriterCore>(std::move(dds), std::move(qos), ops)) {
+    // A reader of another participant matched: the held samples go to it from the flusher.
+    core_->dds->set_event_handler(
+        [w = std::weak_ptr<WriterCore>(core_), flusher = std::move(flusher)](const Event& e) {
+          auto core = w.lock();
+          if (!core) return;
+          if (e.kind == EventKind::kMatched && e.current > 0 && core->holds()) flusher->request(w);
+          const std::lock_guard lock(core->event_mutex);
+          if (core->user_events) core->user_events(e);
+        });
     const std::lock_guard lock(topic_->mutex);
-    topic_->writers.push_back(history_);
+    topic_->writers.push_back(core_);
   }
   ~IntraWriter() override {
+    core_->dds->set_event_handler({});
     const std::lock_guard lock(topic_->mutex);
-    std::erase(topic_->writers, history_);
+    std::erase(topic_->writers, core_);
   }
   IntraWriter(const IntraWriter&) = delete;
   IntraWriter& operator=(const IntraWriter&) = delete;
 
   WriteResult write(const void* message) noexcept override {
-    if (!ops_.valid(message)) return WriteResult::kInvalid;
-    const std::lock_guard write_lock(write_mutex_);
+    if (!core_->ops.valid(message)) return WriteResult::kInvalid;
+    std::uint64_t seq = 0;
     try {
-      Held h{ops_.copy(message),
+      const auto now = SteadyClock::now();
+      Held h{core_->ops.copy(message),
              std::chrono::duration_cast<std::chrono::nanoseconds>(
                  std::chrono::system_clock::now().time_since_epoch())
                  .count(),
-             SteadyClock::now(), ops_.key(message)};
-      history_->keep(h);
+             core_->qos.lifespan ? std::optional(now + *core_->qos.lifespan) : std::nullopt,
+             core_->ops.key(message), 0};
       std::vector<std::shared_ptr<LocalQueue>> readers;
       {
+        // Under the topic's lock: a reader that comes now gets this sample either from the
+        // history or from the push below, never both, never out of order.
         const std::lock_guard lock(topic_->mutex);
+        {
+          const std::lock_guard history_lock(core_->history_mutex);
+          h.seq = seq = core_->next_seq++;
+          if (core_->qos.durability == QosProfile::Durability::kTransientLocal) {
+            core_->history.push(h);
+          }
+        }
         readers.reserve(topic_->readers.size());
         for (const auto& r : topic_->readers) {
-          if (compatible(history_->qos(), r->qos())) readers.push_back(r);
+          if (compatible(core_->qos, r->qos())) readers.push_back(r);
         }
       }
-      for (const auto& r : readers) r->push(h);  // outside the topic's lock: handlers may write
+      for (const auto& r : readers) r->push(h);  // outside every lock: handlers may write
     } catch (const std::bad_alloc&) {
       return WriteResult::kError;
     }
-    const QosProfile& q = history_->qos();
-    const bool held = q.durability == QosProfile::Durability::kTransientLocal &&
-                      q.history == QosProfile::History::kKeepAll;
-    if (dds_->status().matched == 0 &&
-        (held || q.durability == QosProfile::Durability::kVolatile)) {
-      held_ = held_ || held;
+    const std::lock_guard dds_lock(core_->dds_mutex);
+    if (core_->dds->status().matched == 0 &&
+        (core_->holds() || core_->qos.durability == QosProfile::Durability::kVolatile)) {
+      // Nobody else reads it now: a volatile sample is for nobody; a keep-all one is kept.
+      if (core_->holds()) {
+        core_->held = true;
+      } else {
+        core_->sent = seq;
+      }
       return WriteResult::kOk;
     }
-    if (held_) return write_held();  // the history, this sample last
-    return dds_->write(message);
+    if (core_->held) return core_->send_held();       // the kept ones, this sample last
+    if (seq <= core_->sent) return WriteResult::kOk;  // sent already, by another write's send_held
+    const WriteResult r = core_->dds->write(message);
+    if (r == WriteResult::kOk) core_->sent = seq;
+    return r;
   }
   bool wait_for_acks(std::chrono::nanoseconds timeout) noexcept override {
     {
-      const std::lock_guard write_lock(write_mutex_);
-      if (held_ && dds_->status().matched > 0 && write_held() != WriteResult::kOk) return false;
+      const std::lock_guard dds_lock(core_->dds_mutex);
+      if (core_->held && core_->dds->status().matched > 0 &&
+          core_->send_held() != WriteResult::kOk) {
+        return false;
+      }
     }
-    return dds_->wait_for_acks(timeout);  // local readers have every sample once written
+    return core_->dds->wait_for_acks(timeout);  // local readers have every sample once written
   }
   [[nodiscard]] EndpointStatus status() const override {
-    EndpointStatus s = dds_->status();
+    EndpointStatus s = core_->dds->status();
     const std::lock_guard lock(topic_->mutex);
-    for (const auto& r : topic_->readers)
-      s.matched += compatible(history_->qos(), r->qos()) ? 1 : 0;
+    for (const auto& r : topic_->readers) s.matched += compatible(core_->qos, r->qos()) ? 1 : 0;
     return s;
   }
-  void set_event_handler(EventHandler h) override { dds_->set_event_handler(std::move(h)); }
+  void set_event_handler(EventHandler h) override {
+    const std::lock_guard lock(core_->event_mutex);
+    core_->user_events = std::move(h);
+  }
 
  private:
   std::shared_ptr<IntraParticipant> participant_;
   std::shared_ptr<TopicEntry> topic_;
-  std::unique_ptr<detail::WriterBackend> dds_;
-  std::shared_ptr<LocalHistory> history_;
-  Ops ops_;
-  std::mutex write_mutex_;
-  bool held_ = false;  ///< keep-all transient-local samples kept, not yet written to DDS
-
-  /// Writes the kept history to DDS (a reader of another participant matched). Under write_mutex_.
-  WriteResult write_held() noexcept {
-    held_ = false;
-    try {
-      for (const Held& h : history_->copy()) {
-        if (const WriteResult r = dds_->write(h.message.get()); r != WriteResult::kOk) return r;
-      }
-    } catch (const std::bad_alloc&) {
-      return WriteResult::kError;
-    }
-    return WriteResult::kOk;
-  }
+  std::shared_ptr<WriterCore> core_;
 };
 
 class IntraReader final : public detail::ReaderBackend {
@@ -335,27 +440,31 @@ class IntraReader final : public detail::ReaderBackend {
         topic_(std::move(topic)),
         dds_(std::move(dds)),
         queue_(std::make_shared<LocalQueue>(std::move(qos), ops)) {
-    std::vector<Held> late;
     {
+      // Registered and given the local writers' history in one step under the topic's lock (no
+      // handler is set yet: nothing runs under it). Transient local: what they kept, as a DDS
+      // writer sends its history to a reader that matched late.
       const std::lock_guard lock(topic_->mutex);
-      topic_->readers.push_back(queue_);
-      // Transient local: what the local writers kept, as a DDS writer sends its history to a
-      // reader that matched late.
       if (queue_->qos().durability == QosProfile::Durability::kTransientLocal) {
         for (const auto& w : topic_->writers) {
-          if (!compatible(w->qos(), queue_->qos())) continue;
-          for (auto& h : w->copy()) late.push_back(std::move(h));
+          if (!compatible(w->qos, queue_->qos())) continue;
+          const std::lock_guard history_lock(w->history_mutex);
+          for (const Held& h : w->history.items()) queue_->push(h);
         }
       }
+      topic_->readers.push_back(queue_);
     }
-    for (auto& h : late) queue_->push(std::move(h));
-    dds_->set_data_handler([q = queue_.get()] { q->dds_data(); });
+    try {
+      dds_->set_data_handler([q = queue_.get()] { q->dds_data(); });
+    } catch (...) {
+      unregister();
+      throw;
+    }
   }
   ~IntraReader() override {
     dds_->set_data_handler({});
     queue_->set_handler({});
-    const std::lock_guard lock(topic_->mutex);
-    std::erase(topic_->readers, queue_);
+    unregister();
   }
   IntraReader(const IntraReader&) = delete;
   IntraReader& operator=(const IntraReader&) = delete;
@@ -374,11 +483,16 @@ class IntraReader final : public detail::ReaderBackend {
   [[nodiscard]] EndpointStatus status() const override {
     EndpointStatus s = dds_->status();
     const std::lock_guard lock(topic_->mutex);
-    for (const auto& w : topic_->writers) s.matched += compatible(w->qos(), queue_->qos()) ? 1 : 0;
+    for (const auto& w : topic_->writers) s.matched += compatible(w->qos, queue_->qos()) ? 1 : 0;
     return s;
   }
 
  private:
+  void unregister() {
+    const std::lock_guard lock(topic_->mutex);
+    std::erase(topic_->readers, queue_);
+  }
+
   std::shared_ptr<IntraParticipant> participant_;
   std::shared_ptr<TopicEntry> topic_;
   std::unique_ptr<detail::ReaderBackend> dds_;
@@ -414,8 +528,8 @@ class IntraParticipant final : public Participant {
     detail::EndpointSpec remote = spec;
     remote.ignore_local = true;
     auto dds = dds_->create_writer(remote);  // checks the topic's type and the permissions
-    return std::make_unique<IntraWriter>(self(), topic(spec.topic), std::move(dds), std::move(qos),
-                                         ops_for(spec.kind));
+    return std::make_unique<IntraWriter>(self(), topic(spec.topic), flusher_, std::move(dds),
+                                         std::move(qos), ops_for(spec.kind));
   }
   std::unique_ptr<detail::ReaderBackend> create_reader(const detail::EndpointSpec& spec) override {
     QosProfile qos = profiles_->endpoint_profile(spec.qos_profile, /*writer=*/false);
@@ -439,6 +553,7 @@ class IntraParticipant final : public Participant {
 
   std::shared_ptr<Participant> dds_;
   const ProfileSource* profiles_ = nullptr;
+  std::shared_ptr<Flusher> flusher_ = std::make_shared<Flusher>();
   std::mutex mutex_;
   std::map<std::string, std::shared_ptr<TopicEntry>> topics_;
 };

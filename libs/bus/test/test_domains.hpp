@@ -38,6 +38,7 @@ enum Domain : std::uint32_t {
   kSuiteIntraLocal = 24,
   kSuiteIntraRemote = 25,
   kSuiteIntraQos = 26,
+  kSuiteIntraLate = 27,
   kSuiteLast = 39,
   // test_interop.cpp
   kInteropFastToCyclone = 81,

@@ -652,6 +652,26 @@ TEST(BusIntraProcess, OtherParticipantsReadAndWriteThroughDds) {
   EXPECT_EQ(seqs, (std::vector<std::uint32_t>{make_sample<Pose>(1).seq, make_sample<Pose>(2).seq}));
 }
 
+TEST(BusIntraProcess, KeptSamplesReachAReaderOfAnotherProcessThatComesLate) {
+  // lockstep = keep all, transient local: written while no other participant reads them, they
+  // are kept, and sent, in order, once one matches, without another write (as DDS sends its
+  // history to a late reader).
+  auto composed = intra_participant(kSuiteIntraLate, "composed");
+  Writer<Pose> writer(*composed, "suite/pose", qos::kLockstep);
+  for (int i = 1; i <= 3; ++i) ASSERT_EQ(writer.write(make_sample<Pose>(i)), WriteResult::kOk);
+  auto other = participant(kSuiteIntraLate, "other");
+  Reader<Pose> late(*other, "suite/pose", qos::kLockstep);
+  const auto got = take_n(late, 3, 5s);
+  ASSERT_EQ(got.size(), 3u);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_EQ(got[static_cast<std::size_t>(i)].seq, make_sample<Pose>(i + 1).seq);
+  // Sent once: the next sample comes alone.
+  ASSERT_EQ(writer.write(make_sample<Pose>(4)), WriteResult::kOk);
+  const auto next = take_n(late, 2, 1s);
+  ASSERT_EQ(next.size(), 1u);
+  EXPECT_EQ(next[0].seq, make_sample<Pose>(4).seq);
+}
+
 TEST(BusIntraProcess, FollowsTheProfilesHistoryDurabilityAndReliability) {
   auto p = intra_participant(kSuiteIntraQos, "composed");
   // state = keep last 1 per instance, transient local: a late reader gets the newest of each

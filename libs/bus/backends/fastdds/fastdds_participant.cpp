@@ -380,6 +380,7 @@ class FastWriter final : public detail::WriterBackend, private dds::DataWriterLi
 
  private:
   void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& s) override {
+    const std::lock_guard lock(match_mutex_);  // a local match comes from the creating thread
     matched(state_, ignore_local_ && participant_->is_local(s.last_subscription_handle),
             local_matched_, s.current_count, s.current_count_change, s.total_count);
   }
@@ -403,6 +404,7 @@ class FastWriter final : public detail::WriterBackend, private dds::DataWriterLi
 
   std::shared_ptr<FastParticipant> participant_;
   bool ignore_local_ = false;
+  std::mutex match_mutex_;
   std::int32_t local_matched_ = 0;  ///< ignore_local: matched readers of this participant
   dds::Topic* topic_ = nullptr;
   dds::DataWriter* writer_ = nullptr;
@@ -490,6 +492,7 @@ class FastReader final : public detail::ReaderBackend, private dds::DataReaderLi
 
   void on_data_available(dds::DataReader*) override { data_.invoke(); }
   void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& s) override {
+    const std::lock_guard lock(match_mutex_);
     matched(state_, ignore_local_ && participant_->is_local(s.last_publication_handle),
             local_matched_, s.current_count, s.current_count_change, s.total_count);
   }
@@ -518,6 +521,7 @@ class FastReader final : public detail::ReaderBackend, private dds::DataReaderLi
 
   std::shared_ptr<FastParticipant> participant_;
   bool ignore_local_ = false;
+  std::mutex match_mutex_;
   std::int32_t local_matched_ = 0;  ///< ignore_local: matched writers of this participant
   dds::Topic* topic_ = nullptr;
   dds::DataReader* reader_ = nullptr;

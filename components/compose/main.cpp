@@ -71,12 +71,9 @@ int main(int argc, char** argv) {
   std::vector<Member> members;
   bool start = true;
   std::string_view ends_all = "supervisor";
-  int first = 1;
-  if (argc > 2 && std::strcmp(argv[1], "--exit-with") == 0) {
-    ends_all = argv[2];
-    first = 3;
-  }
-  for (int i = first; i < argc; ++i) {
+  const bool exit_with = argc > 2 && std::strcmp(argv[1], "--exit-with") == 0;
+  if (exit_with) ends_all = argv[2];
+  for (int i = exit_with ? 3 : 1; i < argc; ++i) {
     const std::string_view a = argv[i];
     if (a == "--") {
       if (start) {
@@ -146,7 +143,7 @@ int main(int argc, char** argv) {
     const Member& m = members[i];
     // A member that failed before the end counts; one stopped by the end only if it failed hard.
     const bool counts =
-        first == 1 || m.kind->name == ends_all || m.rc >= 2 || (m.before_end && m.rc != 0);
+        !exit_with || m.kind->name == ends_all || m.rc >= 2 || (m.before_end && m.rc != 0);
     if (counts) rc = std::max(rc, m.rc);
   }
   return rc;

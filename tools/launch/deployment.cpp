@@ -484,12 +484,7 @@ void compose(Deployment& d, const std::vector<std::string>& specs) {
     if (group.empty() || eq + 1 >= s.size()) {
       throw std::invalid_argument("--compose '" + s + "': expected GROUP=COMPONENT,COMPONENT,...");
     }
-    std::string rest = s.substr(eq + 1);
-    std::size_t start = 0;
-    while (start <= rest.size()) {
-      const auto end = std::min(rest.find(',', start), rest.size());
-      const std::string member = rest.substr(start, end - start);
-      start = end + 1;
+    for (const auto& member : split_items(s.substr(eq + 1), ',')) {
       auto it = std::find_if(d.components.begin(), d.components.end(),
                              [&](const ComponentSpec& c) { return c.name == member; });
       if (it == d.components.end()) {

@@ -9,8 +9,9 @@
 // each step's end again on <robot>/task_status with source "supervisor" (a recorder gets it even
 // when the controller exits at once). In: <robot>/emergency_stop (QoS state, latched): while it
 // is engaged the running step fails with "emergency stop by <source>: <reason>" (published as
-// a FAILED task_status of the supervisor), the robot is sent an idle task in force at once, and
-// the supervisor exits 1; a task does not start while one is held.
+// a FAILED task_status of the supervisor), the robot is sent an idle task in force once it
+// acknowledged the stop (robot_status, at most 2 s), and the supervisor exits 1; a task does not
+// start while one is held.
 // The task file is loaded and validated before the participant exists; a malformed file exits
 // with 2 and "file:line: reason". Then it sends the steps (supervisor.hpp), logs one line per
 // step start and end, sends an idle task at the end, and exits 0 if every step succeeded, 1
@@ -266,11 +267,7 @@ int supervise(wmr::component::Context& ctx, Options& o) {
   // reader acknowledged them, at most --linger-s.
   const auto linger = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::duration<double>(o.linger_s));
-  const auto linger_start = SteadyClock::now();
-  const bool acked = tasks.wait_for_acks(linger) &&
-                     status_writer.wait_for_acks(linger - (SteadyClock::now() - linger_start));
-  ctx.log->debug("last task {} after {:.3f} s", acked ? "acknowledged" : "not acknowledged",
-                 std::chrono::duration<double>(SteadyClock::now() - linger_start).count());
+  wmr::component::flush_writers(ctx, linger, tasks, status_writer);
   if (!seq.done()) return 1;
   std::size_t succeeded = 0;
   for (const auto& r : seq.reports()) succeeded += r.ok ? 1 : 0;

@@ -50,6 +50,26 @@ foreach(task IN LISTS WMR_TASK_FILES)
   endforeach()
 endforeach()
 
+# A lockstep fleet equals N in-process runs, robot by robot (docs/FLEET.md): the six robots of
+# deploy/fleets/mixed.yaml; on the lossy supermario radio (5 % of the frames lost) each robot has
+# unmeasured periods of its own (Clock::unmeasured). Exit 1: forward_parking_smooth_tv times out.
+foreach(case "ideal;fastdds" "supermario;fastdds" "supermario;cyclonedds")
+  list(GET case 0 profile)
+  list(GET case 1 backend)
+  set(loss "")
+  if(profile STREQUAL "supermario")
+    set(loss --set radio.p_loss=0.05)
+  endif()
+  add_test(NAME system.fleet_equals_sim.mixed.${profile}.${backend}
+           COMMAND ${WMR_SYS}/fleet_equals_sim.sh ${WMR_BIN} ${PROJECT_SOURCE_DIR}/deploy/fleets/mixed.yaml
+                   ${profile} 1 --backend ${backend} ${loss}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # Alone: 4000 lockstep periods of six robots take 2-12 s on an idle machine, many times that
+  # beside another test's processes on two cores.
+  set_tests_properties(system.fleet_equals_sim.mixed.${profile}.${backend} PROPERTIES LABELS "system"
+                       TIMEOUT 240 RUN_SERIAL TRUE)
+endforeach()
+
 # Cyclone DDS for every process, and a mixed deployment (the robot on Cyclone, the rest on Fast DDS).
 wmr_run_equals_sim(run_equals_sim.cyclonedds.eight_matched.ideal 90 0 ${WMR_TASKS}/eight_matched.yaml
                    ideal --backend cyclonedds)

@@ -182,5 +182,5 @@ int main(int argc, char** argv) {
             ->check(wmr::config::cli::number(0.01, 1024, "MiB"));
         app.add_option("--report", o.report, "at exit: the counters and latencies as JSON");
       },
-      [&](wmr::component::Context& ctx) { return serve(ctx, o); }, /*multi_robot=*/true);
+      [&](wmr::component::Context& ctx) { return serve(ctx, o); }, {.several = true});
 }

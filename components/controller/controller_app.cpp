@@ -13,6 +13,7 @@
 
 #include "wmr/bus/bus.hpp"
 #include "wmr/component/convert.hpp"
+#include "wmr/component/fleet.hpp"
 #include "wmr/task/executor.hpp"
 
 namespace wmr::controller_app {
@@ -27,46 +28,85 @@ constexpr auto kPoll = std::chrono::milliseconds(20);
 /// Why a wait ended.
 enum class Wait { kOk, kStop, kTimeout };
 
+/// The readers and writers of one topic prefix (a fleet's, or one robot's), shared by the servers
+/// of its robots: each topic is read once and its samples sorted by robot.
+struct Endpoints {
+  Endpoints(Context& ctx, const std::string& prefix, const std::vector<std::string>& robots)
+      : index(robots),
+        task(*ctx.participant, bus::topic_name(prefix, bus::topics::kTask), bus::qos::kCommand),
+        clock(*ctx.participant, bus::topic_name(prefix, bus::topics::kClock),
+              ctx.qos(bus::topics::kClock)),
+        pose(*ctx.participant, bus::topic_name(prefix, bus::topics::kPose),
+             ctx.qos(bus::topics::kPose)),
+        reference(*ctx.participant, bus::topic_name(prefix, bus::topics::kReference),
+                  ctx.qos(bus::topics::kReference)),
+        wheel_cmd(*ctx.participant, bus::topic_name(prefix, bus::topics::kWheelCmd),
+                  ctx.link_qos()),
+        control_state(*ctx.participant, bus::topic_name(prefix, bus::topics::kControlState),
+                      ctx.qos(bus::topics::kControlState)),
+        status(*ctx.participant, bus::topic_name(prefix, bus::topics::kTaskStatus),
+               bus::qos::kCommand),
+        tasks(task, index),
+        poses(pose, index),
+        references(reference, index) {
+    pose.on_event(component::writer_watch(
+        ctx, pose.topic(), "no command is sent: the robot's watchdog stops the wheels"));
+    reference.on_event(component::writer_watch(ctx, reference.topic(),
+                                               "tracking goes on along the step's own trajectory"));
+  }
+  component::RobotIndex index;
+  bus::Reader<bus::Task> task;
+  bus::Reader<bus::Clock> clock;
+  bus::Reader<bus::Pose> pose;
+  bus::Reader<bus::ReferenceSample> reference;
+  bus::Writer<bus::WheelCommand> wheel_cmd;
+  bus::Writer<bus::ControlState> control_state;
+  bus::Writer<bus::TaskStatus> status;
+  component::KeyedInbox<bus::Task> tasks;
+  component::KeyedInbox<bus::Pose> poses;
+  component::KeyedInbox<bus::ReferenceSample> references;
+};
+
+/// What one real-time pass over a robot did.
+enum class Pass { kNoPose, kStepped, kDone };
+
 /// The server of one robot.
 class RobotServer {
  public:
-  RobotServer(Context& ctx, const ControllerOptions& o, std::string robot)
+  RobotServer(Context& ctx, const ControllerOptions& o, Endpoints& e, std::size_t i,
+              std::string robot, const Pose2& initial_pose)
       : ctx_(ctx),
         options_(o),
         robot_(std::move(robot)),
         ts_(ctx.run_config.period_s),
         executor_(ctx.run_config.command_path, ts_),
-        task_(*ctx.participant, topic(bus::topics::kTask), bus::qos::kCommand),
-        clock_(*ctx.participant, topic(bus::topics::kClock), ctx.qos(bus::topics::kClock)),
-        pose_(*ctx.participant, topic(bus::topics::kPose), ctx.qos(bus::topics::kPose)),
-        reference_(*ctx.participant, topic(bus::topics::kReference),
-                   ctx.qos(bus::topics::kReference)),
-        wheel_cmd_(*ctx.participant, topic(bus::topics::kWheelCmd), ctx.link_qos()),
-        control_state_(*ctx.participant, topic(bus::topics::kControlState),
-                       ctx.qos(bus::topics::kControlState)),
-        status_(*ctx.participant, topic(bus::topics::kTaskStatus), bus::qos::kCommand),
-        last_pose_(o.initial_pose) {
-    pose_.on_event(component::writer_watch(
-        ctx, pose_.topic(), "no command is sent: the robot's watchdog stops the wheels"));
-    reference_.on_event(component::writer_watch(
-        ctx, reference_.topic(), "tracking goes on along the step's own trajectory"));
-  }
+        index_(i),
+        task_(e.tasks, i),
+        pose_(e.poses, i),
+        reference_(e.references, i),
+        wheel_cmd_(e.wheel_cmd),
+        control_state_(e.control_state),
+        status_(e.status),
+        last_pose_(initial_pose),
+        resume_(ctx.options.restart != 0) {}
 
-  /// Runs until the end (idle task, clock writer gone), a signal or a time-out. Exit code.
-  int run() {
-    const int rc = ctx_.options.mode == component::Mode::kLockstep ? lockstep() : realtime();
-    ctx_.log->info(
-        "{}: {} periods stepped, {} steps, {} overruns, {} on the step's own reference; last pose "
-        "{:.17g} {:.17g} {:.17g}",
-        robot_, stepped_, steps_started_, overruns_, own_references_, last_pose_.x, last_pose_.y,
-        last_pose_.theta);
-    component::flush_writers(ctx_, component::kFlushTimeout, wheel_cmd_, control_state_, status_);
-    return rc;
+  [[nodiscard]] const std::string& name() const { return robot_; }
+  [[nodiscard]] bool done() const { return done_; }
+  [[nodiscard]] bool failed() const { return failed_; }
+  [[nodiscard]] bool running() const { return running_; }
+  [[nodiscard]] int exit_code() const { return failed_ || (running_ && !done_) ? 1 : 0; }
+
+  /// The summary line (info for a lone robot, debug in a fleet).
+  void log_summary(bool info) const {
+    const auto level = info ? spdlog::level::info : spdlog::level::debug;
+    ctx_.log->log(level,
+                  "{}: {} periods stepped, {} steps, {} overruns, {} on the step's own reference; "
+                  "last pose {:.17g} {:.17g} {:.17g}",
+                  robot_, stepped_, steps_started_, overruns_, own_references_, last_pose_.x,
+                  last_pose_.y, last_pose_.theta);
   }
 
  private:
-  std::string topic(std::string_view suffix) const { return bus::topic_name(robot_, suffix); }
-
   bool timed_out(steady_clock::time_point start) const {
     return options_.input_timeout_s > 0.0 &&
            steady_clock::now() - start > std::chrono::duration<double>(options_.input_timeout_s);
@@ -172,40 +212,11 @@ class RobotServer {
     ctx_.write(wheel_cmd_, component::to_wheel_command(robot_, k, stamp(k), {}));
   }
 
-  int lockstep() {
-    std::uint32_t k = 0;  // the next clock
-    bus::Clock c;
-    bool had_writer = false;
-    while (!component::stop_requested()) {
-      if (!clock_.take(c)) {
-        const int writers = clock_.matched();
-        if (writers > 0) had_writer = true;
-        if (had_writer && writers == 0) {
-          ctx_.log->info("{}: the clock writer left{}", robot_,
-                         running_ ? " in the middle of a step" : "");
-          return failed_ || running_ ? 1 : 0;
-        }
-        clock_.wait(kPoll);
-        continue;
-      }
-      had_writer = true;         // its leaving ends the run
-      if (c.step < k) continue;  // a repeat (transient local)
-      if (c.step > k) {
-        ctx_.log->error("{}: clock {} after {}: a period was skipped", robot_, c.step, k - 1);
-        return 1;
-      }
-      const Wait w = period(c);
-      if (w == Wait::kStop) return 0;
-      if (w == Wait::kTimeout) return 1;
-      if (done_) return failed_ ? 1 : 0;
-      ++k;
-    }
-    return 0;
-  }
-
   /// One clock of lockstep.
+ public:
   Wait period(const bus::Clock& c) {
     const std::uint32_t k = c.step;
+    const bool measured = component::robot_measured(c, index_);
     if (!running_) {
       bus::Task t;
       const Wait w = next_task(k, t);
@@ -217,7 +228,7 @@ class RobotServer {
         return Wait::kOk;
       }
       // Step 0 starts on pose{0} (the odometry's baseline) when there is one.
-      if (!pose_k_ && c.measured) {
+      if (!pose_k_ && measured) {
         const Wait wp = next_pose(k);
         if (wp != Wait::kOk) return wp;
       }
@@ -233,15 +244,15 @@ class RobotServer {
         executor_.stop();
         publish_status(t, k, bus::TaskState::kFailed, e.what());
         failed_ = true;
-        if (c.measured) send_zero(k);
+        if (measured) send_zero(k);
         return Wait::kOk;  // the next clock waits for the task of period k + 1
       }
     }
 
     task::PeriodInput in;
     in.period = k;
-    in.measured = c.measured;
-    if (c.measured) {
+    in.measured = measured;
+    if (measured) {
       const Wait wp = next_pose(k);
       if (wp != Wait::kOk) return wp;
       if (current_.kind == bus::TaskKind::kTrack) {
@@ -272,21 +283,16 @@ class RobotServer {
     return Wait::kOk;
   }
 
-  int realtime() {
+  /// One pass of real time: the tasks, references and poses that came; a command for the newest
+  /// pose if there is one.
+  Pass realtime_once() {
     bus::Task t;
     bus::ReferenceSample rm;
-    std::optional<ReferenceSample> reference;
-    bool had_writer = false;
-    auto last_step = steady_clock::now();
-    // Started again by the launcher (docs/RELIABILITY.md): the task history (transient local)
-    // holds every step sent so far, and may come in over several drains; only the newest is in
-    // force. Once the newest pose is in, for 1 s, a task that began already is resumed if it is
-    // newer than the one in force (same time and end as it began, the law afresh from the pose)
-    // and dropped if older; an idle task, or one that has not begun, goes the usual way.
-    bool resume = ctx_.options.restart != 0;
-    std::optional<steady_clock::time_point> resume_until;
-    std::optional<std::pair<std::uint32_t, std::uint32_t>> resumed;  ///< (start_period, step)
-    while (!component::stop_requested()) {
+    std::optional<ReferenceSample>& reference = rt_reference_;
+    bool& resume = resume_;
+    std::optional<steady_clock::time_point>& resume_until = resume_until_;
+    std::optional<std::pair<std::uint32_t, std::uint32_t>>& resumed = resumed_;
+    {
       drain_tasks();
       if (resume && pose_k_ && !resume_until)
         resume_until = steady_clock::now() + std::chrono::seconds(1);
@@ -331,7 +337,8 @@ class RobotServer {
           executor_.stop();
           running_ = false;
           ctx_.log->info("{}: idle task: done", robot_);
-          return failed_ ? 1 : 0;
+          done_ = true;
+          return Pass::kDone;
         }
         const std::uint32_t k = pose_k_.value_or(0) + 1;
         try {
@@ -359,25 +366,18 @@ class RobotServer {
       bool fresh = false;
       while (pose_.take(pose_msg_)) {
         fresh = true;
-        had_writer = true;
         pose_k_ = pose_msg_.seq;
         last_pose_ = component::pose_of(pose_msg_);
         last_velocity_ = component::velocity_of(pose_msg_);
       }
-      if (!fresh) {
-        const int writers = pose_.matched();
-        if (writers > 0) had_writer = true;
-        if (had_writer && writers == 0) return 0;
-        pose_.wait(std::chrono::milliseconds(5));
-        continue;
-      }
+      if (!fresh) return Pass::kNoPose;
       // An overrun: more than 1.5 T_s since the previous pose (a missed or late cycle).
       const auto now = steady_clock::now();
-      if (stepped_ > 0 && now - last_step > std::chrono::duration<double>(1.5 * ts_)) ++overruns_;
-      last_step = now;
+      if (stepped_ > 0 && now - last_step_ > std::chrono::duration<double>(1.5 * ts_)) ++overruns_;
+      last_step_ = now;
       if (!running_) {
         send_zero(*pose_k_);
-        continue;
+        return Pass::kStepped;
       }
       // Tracking: the planner's reference of this period. More than watchdog_periods old
       // (the planner died, or its samples stopped), the step's own trajectory gives it instead
@@ -413,7 +413,7 @@ class RobotServer {
                        out.ok ? bus::TaskState::kSucceeded : bus::TaskState::kFailed, out.ended_by);
       }
     }
-    return 0;
+    return Pass::kStepped;
   }
 
   Context& ctx_;
@@ -421,13 +421,13 @@ class RobotServer {
   std::string robot_;
   double ts_;
   task::StepExecutor executor_;
-  bus::Reader<bus::Task> task_;
-  bus::Reader<bus::Clock> clock_;
-  bus::Reader<bus::Pose> pose_;
-  bus::Reader<bus::ReferenceSample> reference_;
-  bus::Writer<bus::WheelCommand> wheel_cmd_;
-  bus::Writer<bus::ControlState> control_state_;
-  bus::Writer<bus::TaskStatus> status_;
+  std::size_t index_;  ///< in the fleet (0 alone)
+  component::RobotSource<bus::Task> task_;
+  component::RobotSource<bus::Pose> pose_;
+  component::RobotSource<bus::ReferenceSample> reference_;
+  bus::Writer<bus::WheelCommand>& wheel_cmd_;
+  bus::Writer<bus::ControlState>& control_state_;
+  bus::Writer<bus::TaskStatus>& status_;
 
   std::deque<bus::Task> tasks_;  ///< received, not yet started (by arrival)
   bus::Task current_;
@@ -444,21 +444,164 @@ class RobotServer {
   bool own_reference_ = false;        ///< the planner's references are stale: the step's own
   std::uint64_t own_references_ = 0;  ///< periods tracked on the step's own trajectory
   std::uint32_t overruns_ = 0;
+  // Real time.
+  steady_clock::time_point last_step_ = steady_clock::now();
+  std::optional<ReferenceSample> rt_reference_;  ///< the newest reference of the current step
+  // Started again by the launcher (docs/RELIABILITY.md): the task history (transient local)
+  // holds every step sent so far, and may come in over several drains; only the newest is in
+  // force. Once the newest pose is in, for 1 s, a task that began already is resumed if it is
+  // newer than the one in force (same time and end as it began, the law afresh from the pose)
+  // and dropped if older; an idle task, or one that has not begun, goes the usual way.
+  bool resume_ = false;
+  std::optional<steady_clock::time_point> resume_until_;
+  std::optional<std::pair<std::uint32_t, std::uint32_t>> resumed_;  ///< (start_period, step)
+};
+
+/// The servers of one topic prefix (a fleet, or one robot), run by one thread.
+class Group {
+ public:
+  Group(Context& ctx, const ControllerOptions& o, const std::string& prefix,
+        const std::vector<std::string>& robots, const std::vector<Pose2>& starts)
+      : ctx_(ctx), endpoints_(ctx, prefix, robots) {
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      servers_.push_back(
+          std::make_unique<RobotServer>(ctx, o, endpoints_, i, robots[i], starts[i]));
+    }
+  }
+
+  /// Runs until the end (every robot's idle task, the clock or pose writer gone), a signal or a
+  /// time-out. Exit code: 1 when a robot's step failed or its run ended mid-step.
+  int run() {
+    const int rc = ctx_.options.mode == component::Mode::kLockstep ? lockstep() : realtime();
+    for (const auto& s : servers_) s->log_summary(servers_.size() == 1);
+    if (servers_.size() > 1) {
+      std::size_t failed = 0;
+      for (const auto& s : servers_) failed += s->failed() ? 1 : 0;
+      ctx_.log->info("{} robots served, {} with a failed step", servers_.size(), failed);
+    }
+    report_foreign(endpoints_.tasks);
+    report_foreign(endpoints_.poses);
+    report_foreign(endpoints_.references);
+    component::flush_writers(ctx_, component::kFlushTimeout, endpoints_.wheel_cmd,
+                             endpoints_.control_state, endpoints_.status);
+    return rc;
+  }
+
+ private:
+  template <class T>
+  void report_foreign(const component::KeyedInbox<T>& inbox) const {
+    if (inbox.foreign() == 0) return;
+    ctx_.log->warn("{}: {} sample(s) of robots not served here (the first: '{}'): ignored",
+                   inbox.topic(), inbox.foreign(), inbox.first_foreign());
+  }
+
+  [[nodiscard]] int exit_code() const {
+    int rc = 0;
+    for (const auto& s : servers_) rc = std::max(rc, s->exit_code());
+    return rc;
+  }
+
+  int lockstep() {
+    std::uint32_t k = 0;  // the next clock
+    bus::Clock c;
+    bool had_writer = false;
+    while (!component::stop_requested()) {
+      if (!endpoints_.clock.take(c)) {
+        const int writers = endpoints_.clock.matched();
+        if (writers > 0) had_writer = true;
+        if (had_writer && writers == 0) {
+          bool mid_step = false;
+          for (const auto& s : servers_) mid_step = mid_step || (s->running() && !s->done());
+          ctx_.log->info("the clock writer left{}", mid_step ? " in the middle of a step" : "");
+          return exit_code();
+        }
+        endpoints_.clock.wait(kPoll);
+        continue;
+      }
+      had_writer = true;         // its leaving ends the run
+      if (c.step < k) continue;  // a repeat (transient local)
+      if (c.step > k) {
+        ctx_.log->error("clock {} after {}: a period was skipped", c.step, k - 1);
+        return 1;
+      }
+      // One clock for all: each robot's period in turn (each waits for its own inputs).
+      bool all_done = true;
+      for (const auto& s : servers_) {
+        if (s->done()) continue;
+        const Wait w = s->period(c);
+        if (w == Wait::kStop) return 0;
+        if (w == Wait::kTimeout) return 1;
+        all_done = all_done && s->done();
+      }
+      if (all_done) return exit_code();
+      ++k;
+    }
+    return 0;
+  }
+
+  int realtime() {
+    // One pass takes what came for every robot at once: the readers are drained once a pass,
+    // not once per robot.
+    endpoints_.tasks.set_auto_drain(false);
+    endpoints_.poses.set_auto_drain(false);
+    endpoints_.references.set_auto_drain(false);
+    bool had_writer = false;
+    while (!component::stop_requested()) {
+      endpoints_.tasks.drain();
+      endpoints_.references.drain();
+      endpoints_.poses.drain();
+      bool fresh = false;
+      bool all_done = true;
+      for (const auto& s : servers_) {
+        if (s->done()) continue;
+        fresh = s->realtime_once() == Pass::kStepped || fresh;
+        all_done = all_done && s->done();
+      }
+      if (all_done) return exit_code();
+      if (fresh) {
+        had_writer = true;
+        continue;
+      }
+      const int writers = endpoints_.pose.matched();
+      if (writers > 0) had_writer = true;
+      if (had_writer && writers == 0) return 0;
+      endpoints_.poses.wait(std::chrono::milliseconds(5));
+    }
+    return 0;
+  }
+
+  Context& ctx_;
+  Endpoints endpoints_;
+  std::vector<std::unique_ptr<RobotServer>> servers_;
 };
 
 }  // namespace
 
 int run(Context& ctx, const ControllerOptions& options) {
-  std::vector<std::unique_ptr<RobotServer>> servers;
-  for (const auto& robot : ctx.options.robots) {
-    servers.push_back(std::make_unique<RobotServer>(ctx, options, robot));
+  std::vector<Pose2> starts;
+  for (std::size_t i = 0; i < ctx.options.robots.size(); ++i) {
+    starts.push_back(ctx.options.fleet ? ctx.options.fleet->robots[i].plan.initial_pose
+                                       : options.initial_pose);
   }
-  ctx.log->info("serving {} robot(s)", servers.size());
-  if (servers.size() == 1) return servers.front()->run();
-  std::vector<int> codes(servers.size(), 0);
+  // A fleet: one group on the fleet's topics. Robots named by --robot: one group each, on its
+  // own topics, each on its own thread.
+  std::vector<std::unique_ptr<Group>> groups;
+  if (ctx.options.fleet) {
+    groups.push_back(
+        std::make_unique<Group>(ctx, options, ctx.options.fleet->name, ctx.options.robots, starts));
+  } else {
+    for (std::size_t i = 0; i < ctx.options.robots.size(); ++i) {
+      groups.push_back(std::make_unique<Group>(ctx, options, ctx.options.robots[i],
+                                               std::vector{ctx.options.robots[i]},
+                                               std::vector{starts[i]}));
+    }
+  }
+  ctx.log->info("serving {} robot(s)", ctx.options.robots.size());
+  if (groups.size() == 1) return groups.front()->run();
+  std::vector<int> codes(groups.size(), 0);
   std::vector<std::thread> threads;
-  for (std::size_t i = 0; i < servers.size(); ++i) {
-    threads.emplace_back([&, i] { codes[i] = servers[i]->run(); });
+  for (std::size_t i = 0; i < groups.size(); ++i) {
+    threads.emplace_back([&, i] { codes[i] = groups[i]->run(); });
   }
   for (auto& t : threads) t.join();
   int rc = 0;

@@ -16,5 +16,5 @@ int wmr::controller_app::main(int argc, char** argv) {
             ->check(wmr::config::cli::seconds());
       },
       [&](wmr::component::Context& ctx) { return wmr::controller_app::run(ctx, o); },
-      /*multi_robot=*/true);
+      {.several = true, .fleet = true});
 }

@@ -12,5 +12,6 @@ int wmr::odometry_app::main(int argc, char** argv) {
         app.add_option("--state-file", o.state_file,
                        "the newest estimate, replaced at every pose; a restart goes on from it");
       },
-      [&](wmr::component::Context& ctx) { return wmr::odometry_app::run(ctx, o); });
+      [&](wmr::component::Context& ctx) { return wmr::odometry_app::run(ctx, o); },
+      {.fleet = true});
 }

@@ -49,6 +49,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <set>
@@ -80,9 +81,23 @@ struct Options {
   bool durable = false;
 };
 
-/// The run's end as far as the recorder can tell (from the idle task of the supervisor).
+/// The run's end as far as the recorder can tell (from the supervisor's idle tasks): once every
+/// robot recorded has its idle task, the last of their ends.
 struct EndTracker {
-  std::atomic<std::int64_t> final_period{-1};  ///< period of the last step's end
+  explicit EndTracker(std::size_t count) : robots(count) {}
+  /// Robot `robot`'s idle task: its last step ended at `final`.
+  void idle(std::string_view robot, std::int64_t final) {
+    const std::lock_guard lock(mutex);
+    finals[std::string(robot)] = final;
+    if (finals.size() < robots) return;
+    std::int64_t last = -1;
+    for (const auto& [_, f] : finals) last = std::max(last, f);
+    final_period.store(last);
+  }
+  const std::size_t robots;
+  std::mutex mutex;
+  std::map<std::string, std::int64_t> finals;  ///< by robot
+  std::atomic<std::int64_t> final_period{-1};  ///< period of the last step's end, every robot's
   std::atomic<std::int64_t> truth_seq{-1};     ///< newest ground_truth seq
   std::atomic<std::int64_t> end_status{-1};    ///< period of the newest succeeded/failed status
 };
@@ -129,11 +144,11 @@ class TypedRecorder final : public TopicRecorder {
   void on_sample(const T& m) {
     out_.append_message(id, telemetry::now_ns(), m);
     if constexpr (std::is_same_v<T, bus::GroundTruth>) {
-      end_.truth_seq.store(static_cast<std::int64_t>(m.seq));
+      end_.truth_seq.store(std::max(end_.truth_seq.load(), static_cast<std::int64_t>(m.seq)));
     }
     if constexpr (std::is_same_v<T, bus::Task>) {
       if (m.kind == bus::TaskKind::kIdle && m.task_id != 0) {
-        end_.final_period.store(static_cast<std::int64_t>(m.start_period) - 1);
+        end_.idle(m.robot.view(), static_cast<std::int64_t>(m.start_period) - 1);
       }
     }
     if constexpr (std::is_same_v<T, bus::TaskStatus>) {
@@ -257,7 +272,7 @@ fs::path recording_path(const Options& o) {
 }
 
 int record(wmr::component::Context& ctx, const Options& o) {
-  wmr::component::check_topic_patterns(o.topics, ctx.options.robots);
+  wmr::component::check_topic_patterns(o.topics, ctx.topic_prefixes());
   telemetry::WriterOptions wo;
   if (!(std::isfinite(o.split_mb) && o.split_mb >= 0.0)) {
     throw std::invalid_argument("--split-mb " + std::to_string(o.split_mb) + ": expected ≥ 0");
@@ -272,10 +287,10 @@ int record(wmr::component::Context& ctx, const Options& o) {
   ::signal(SIGXFSZ, SIG_IGN);
   telemetry::RecordingWriter out(recording_path(o), metadata(ctx, o), wo);
   const bool lockstep = ctx.options.mode == wmr::component::Mode::kLockstep;
-  EndTracker end;
+  EndTracker end(ctx.options.robots.size());
   std::vector<std::unique_ptr<TopicRecorder>> recs;
   auto add_topics = [&](bool clocks) {
-    for (const auto& robot : ctx.options.robots) {
+    for (const auto& robot : ctx.topic_prefixes()) {
       for (const auto& info : bus::kTopicTable) {
         if ((info.kind == bus::MessageKind::kClock) != clocks) continue;
         if (!wmr::component::topic_chosen(o.topics, robot, info.suffix)) continue;
@@ -327,20 +342,37 @@ int record(wmr::component::Context& ctx, const Options& o) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     say_health();
   }
-  // Drain: the last samples of the run may still be on their way.
+  // Drain: the last samples of the run may still be on their way, or in the readers' histories
+  // (a recorder behind a fleet lags by many periods).
+  // Lockstep: every writer ends with component::flush_writers, which waits until this recorder
+  // has acknowledged each sample, and only then leaves. So once every per-period topic's writers
+  // have left and the readers have gone quiet (their histories delivered), nothing is missing.
+  // A vendor may see another's participant leave only at its lease's end (Fast DDS a Cyclone
+  // one): once the run's end is in, 200 ms of silence also ends it. At most 2.5 s (a writer that
+  // hangs), within the launcher's grace of 3 s.
+  // Real time: once the run's end is in (the last period's ground truth and the status that
+  // ended it) and the readers are quiet; without a known end, once nothing came for 200 ms; a
+  // writer that never stops is cut after 1 s.
   const std::int64_t drain_start = steady_ns();
   for (;;) {
     const std::int64_t now = steady_ns();
-    const std::int64_t fin = end.final_period.load();
-    // The run's end is in: the last period's ground truth and the status that ended it (the
-    // statuses travel on their own topic and may come after the idle task).
-    if (fin >= 0 && end.truth_seq.load() >= fin && end.end_status.load() >= fin) break;
     std::int64_t newest = drain_start;
+    bool writers_left = true;
     for (const auto& r : recs) {
-      if (!r->is_status) newest = std::max(newest, r->last_sample_ns());
+      newest = std::max(newest, r->last_sample_ns());
+      if (!r->is_status) writers_left = writers_left && r->matched() == 0;
     }
-    if (now - newest >= 200'000'000 || now - drain_start >= 1'000'000'000) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const std::int64_t quiet = now - newest;
+    const std::int64_t fin = end.final_period.load();
+    const bool end_in = fin >= 0 && end.truth_seq.load() >= fin && end.end_status.load() >= fin;
+    if (lockstep) {
+      if (writers_left && quiet >= 20'000'000) break;
+      if ((end_in && quiet >= 200'000'000) || now - drain_start >= 2'500'000'000) break;
+    } else {
+      if (end_in && quiet >= 20'000'000) break;
+      if (quiet >= 200'000'000 || now - drain_start >= 1'000'000'000) break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   for (auto& r : recs) r->close_reader();
   say_health();
@@ -405,5 +437,6 @@ int wmr::recorder_app::main(int argc, char** argv) {
             ->capture_default_str()
             ->check(wmr::config::cli::seconds());
       },
-      [&](wmr::component::Context& ctx) { return record(ctx, o); }, /*multi_robot=*/true);
+      [&](wmr::component::Context& ctx) { return record(ctx, o); },
+      {.several = true, .fleet = true});
 }

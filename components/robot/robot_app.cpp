@@ -15,6 +15,8 @@
 #include "wmr/bus/bus.hpp"
 #include "wmr/component/convert.hpp"
 #include "wmr/component/estop.hpp"
+#include "wmr/component/fleet.hpp"
+#include "wmr/config/run_settings.hpp"
 #include "wmr/robot/robot_core.hpp"
 #include "wmr/serial/serial_driver.hpp"
 #include "wmr/util/histogram.hpp"
@@ -610,6 +612,364 @@ class RobotApp {
   std::optional<std::uint32_t> served_from_;  ///< real time: the first accepted command's period
 };
 
+/// A fleet's robot process (docs/FLEET.md): N emulated robots on the fleet's topics, one keyed
+/// instance each, clocked together — one clock per period for all of them. Each robot is a
+/// RobotCore seeded with the run's seed + its index, so robot i runs exactly as `wmr sim --task
+/// <its task> --seed <seed + i>`. A robot whose idle task came is frozen: from that period it is
+/// neither stepped nor published, and its commands are not waited for.
+class FleetRobots {
+ public:
+  FleetRobots(Context& ctx, const RobotOptions& o)
+      : ctx_(ctx),
+        options_(o),
+        index_(ctx.options.robots),
+        clock_(*ctx.participant, ctx.topic(bus::topics::kClock), ctx.qos(bus::topics::kClock)),
+        encoders_(*ctx.participant, ctx.topic(bus::topics::kEncoders), ctx.link_qos()),
+        truth_(*ctx.participant, ctx.topic(bus::topics::kGroundTruth),
+               ctx.qos(bus::topics::kGroundTruth)),
+        wheel_cmd_(*ctx.participant, ctx.topic(bus::topics::kWheelCmd), ctx.link_qos()),
+        task_(*ctx.participant, ctx.topic(bus::topics::kTask), bus::qos::kCommand),
+        status_(*ctx.participant, ctx.topic(bus::topics::kRobotStatus),
+                ctx.qos(bus::topics::kRobotStatus)),
+        estop_(*ctx.participant, ctx.topic(bus::topics::kEmergencyStop),
+               ctx.qos(bus::topics::kEmergencyStop)),
+        commands_(wheel_cmd_, index_) {
+    const config::Fleet& fleet = *ctx.options.fleet;
+    units_.reserve(fleet.robots.size());
+    for (const config::FleetRobot& r : fleet.robots) {
+      const sim::RunConfig rc = config::build_run_config(
+          ctx.options.profile, ctx.options.seed + r.seed_offset, ctx.options.sets);
+      units_.push_back(std::make_unique<Unit>(
+          r.name, robot::RobotCore(sim::robot_config(rc), r.plan.initial_pose, 0)));
+    }
+    commands_.set_auto_drain(false);  // take_commands() drains once for all the robots
+    period_s_ = units_.front()->core.config().period_s;
+    status_every_ =
+        std::max<std::uint32_t>(1, static_cast<std::uint32_t>(std::lround(1.0 / period_s_)));
+    wheel_cmd_.on_event(component::writer_watch(
+        ctx_, wheel_cmd_.topic(), "the watchdog stops the wheels 3 periods after the last one"));
+  }
+
+  int run() {
+    const int rc = ctx_.options.mode == component::Mode::kLockstep ? lockstep() : realtime();
+    robot::GuardCounters total;
+    for (const auto& u : units_) {
+      publish_status(*u);
+      const robot::GuardCounters& c = u->core.counters();
+      total.accepted += c.accepted;
+      total.non_finite += c.non_finite;
+      total.out_of_range += c.out_of_range;
+      total.out_of_sequence += c.out_of_sequence;
+      total.stale += c.stale;
+      total.estopped += c.estopped;
+      total.watchdog_stops += c.watchdog_stops;
+      const Pose2& p = u->core.driver().emulator()->true_pose();
+      ctx_.log->debug("{}: {} periods; true pose {:.17g} {:.17g} {:.17g}", u->name,
+                      u->core.period(), p.x, p.y, p.theta);
+    }
+    ctx_.log->info(
+        "{} robots, {} periods; commands accepted {}, refused: non-finite {}, out of range {}, "
+        "out of sequence {}, stale {}, emergency stop {}; watchdog stops {}; commands of robots "
+        "not in the fleet {}",
+        units_.size(), periods_, total.accepted, total.non_finite, total.out_of_range,
+        total.out_of_sequence, total.stale, total.estopped, total.watchdog_stops,
+        commands_.foreign());
+    if (!options_.report_file.empty()) write_report(rc, total);
+    component::flush_writers(ctx_, component::kFlushTimeout, clock_, encoders_, truth_, status_);
+    return rc;
+  }
+
+ private:
+  struct Unit {
+    Unit(std::string n, robot::RobotCore c) : name(std::move(n)), core(std::move(c)) {}
+    std::string name;
+    robot::RobotCore core;
+    component::EstopLatch latch;
+    std::optional<std::uint32_t> idle_from;
+    bool ended = false;
+    std::uint32_t status_seq = 0;
+    std::optional<robot::RobotCore::Report> report;  ///< this period's
+    bool answered = false;
+    steady_clock::time_point sensed_at{};
+    std::uint64_t unanswered = 0;
+  };
+
+  /// Folds in the tasks (an idle task ends its robot) and the emergency stops that came.
+  void take_inputs() {
+    bus::Task t;
+    while (task_.take(t)) {
+      const auto i = index_.find(t.robot.view());
+      if (!i || t.kind != bus::TaskKind::kIdle) continue;
+      Unit& u = *units_[*i];
+      u.idle_from = std::min(u.idle_from.value_or(t.start_period), t.start_period);
+    }
+    bus::EmergencyStop m;
+    while (estop_.take(m)) {
+      const auto i = index_.find(m.robot.view());
+      if (!i) continue;
+      Unit& u = *units_[*i];
+      if (!u.latch.update(m) || u.latch.engaged() == u.core.emergency_stopped()) continue;
+      u.core.set_emergency_stop(u.latch.engaged());
+      if (u.latch.engaged()) {
+        ctx_.log->error("{}: period {}: {} (seq {}): wheels held at zero until released", u.name,
+                        u.core.period(), u.latch.status(), u.latch.newest()->seq);
+      } else {
+        ctx_.log->warn("{}: period {}: emergency stop released by {}", u.name, u.core.period(),
+                       u.latch.newest()->source.view());
+      }
+      publish_status(u);
+    }
+  }
+
+  void publish_status(Unit& u) {
+    bus::RobotStatus m = component::to_status(
+        u.name, u.status_seq++, u.core.period(),
+        component::period_stamp_ns(u.core.period(), period_s_), u.core.driver().name(), "",
+        u.core.counters(), u.core.driver().status());
+    m.estop_engaged = u.core.emergency_stopped();
+    m.estop_period = u.core.emergency_stop_period().value_or(0);
+    if (m.estop_engaged) m.estop_source.assign_truncated(u.latch.newest()->source.view());
+    if (u.latch.newest()) m.estop_seq = u.latch.newest()->seq;
+    ctx_.write(status_, m);
+  }
+
+  /// Begins period k for every robot still running: encoders{k} and ground_truth{k} of each,
+  /// then the one clock{k} with the robots whose report was lost. False when none is running.
+  bool begin_period(std::uint32_t k) {
+    bus::Clock c;
+    c.seq = k;
+    c.step = k;
+    c.sim_time_ns = component::period_stamp_ns(k, period_s_);
+    c.measured = true;
+    bool any = false;
+    for (std::size_t i = 0; i < units_.size(); ++i) {
+      Unit& u = *units_[i];
+      if (!u.ended && u.idle_from && *u.idle_from <= k) u.ended = true;
+      u.report.reset();
+      if (u.ended) continue;
+      any = true;
+      const robot::RobotCore::Report r = u.core.begin_period();
+      const std::int64_t stamp = c.sim_time_ns;
+      if (r.delivered_at_s) {
+        bus::EncoderSample e = component::to_message(r.sample, u.name);
+        e.seq = k;
+        e.stamp_ns = stamp;
+        u.sensed_at = steady_clock::now();
+        ctx_.write(encoders_, e);
+      } else {
+        c.measured = false;
+        c.unmeasured.push_back(static_cast<std::uint16_t>(i));
+      }
+      const robot::Emulator* emu = u.core.driver().emulator();
+      ctx_.write(truth_,
+                 component::to_ground_truth(u.name, k, stamp, emu->true_pose(), emu->true_twist()));
+      u.answered = false;
+      u.report = r;
+      if ((k - u.core.first_period()) % status_every_ == 0) publish_status(u);
+    }
+    if (!any) return false;
+    // Every robot ended but those unmeasured: the list names them; all measured: empty.
+    ctx_.write(clock_, c);
+    return true;
+  }
+
+  /// Hands the commands that came to their robots; counts the answers to period k.
+  std::size_t take_commands(std::uint32_t k) {
+    std::size_t answered = 0;
+    bus::WheelCommand cmd;
+    commands_.drain();
+    for (auto& up : units_) {
+      Unit& u = *up;
+      const std::size_t i = static_cast<std::size_t>(&up - units_.data());
+      while (commands_.take(i, cmd)) {
+        if (!u.report) continue;  // ended
+        u.core.receive_command(cmd.seq, component::wheels_of(cmd), *u.report->delivered_at_s);
+        if (cmd.seq == k && !u.answered) {
+          u.answered = true;
+          ++answered;
+          latency_us_.add(to_us(steady_clock::now() - u.sensed_at));
+        }
+      }
+    }
+    return answered;
+  }
+
+  std::size_t expected_answers() const {
+    std::size_t n = 0;
+    for (const auto& u : units_) n += u->report && u->report->delivered_at_s ? 1 : 0;
+    return n;
+  }
+
+  void end_period() {
+    for (auto& u : units_) {
+      if (!u->report) continue;
+      if (u->report->delivered_at_s && !u->answered) ++u->unanswered;
+      u->core.end_period();
+    }
+  }
+
+  bool wait_for_readers() {
+    const auto deadline =
+        steady_clock::now() + std::chrono::duration_cast<steady_clock::duration>(
+                                  std::chrono::duration<double>(options_.match_timeout_s));
+    while (clock_.matched() < options_.wait_clock_readers ||
+           encoders_.matched() < options_.wait_encoder_readers || wheel_cmd_.matched() < 1) {
+      if (component::stop_requested()) return false;
+      if (steady_clock::now() >= deadline) {
+        ctx_.log->error(
+            "readers did not match in {} s: clock {}/{}, encoders {}/{}, wheel_cmd writers {}/1",
+            options_.match_timeout_s, clock_.matched(), options_.wait_clock_readers,
+            encoders_.matched(), options_.wait_encoder_readers, wheel_cmd_.matched());
+        return false;
+      }
+      std::this_thread::sleep_for(kPoll);
+    }
+    return true;
+  }
+
+  int lockstep() {
+    if (!wait_for_readers()) return component::stop_requested() ? 0 : 1;
+    ctx_.log->info("lockstep: {} robots; clock readers {}, encoder readers {}: starting",
+                   units_.size(), clock_.matched(), encoders_.matched());
+    for (std::uint32_t k = 0; !component::stop_requested(); ++k) {
+      if (options_.max_periods != 0 && k >= options_.max_periods) break;
+      take_inputs();
+      if (!begin_period(k)) break;
+      ++periods_;
+      // Wait for wheel_cmd{k} of every robot whose report of k arrived.
+      const std::size_t expected = expected_answers();
+      std::size_t got = 0;
+      const auto start = steady_clock::now();
+      while (got < expected) {
+        got += take_commands(k);
+        if (got >= expected) break;
+        take_inputs();
+        if (component::stop_requested()) return 0;
+        if (std::all_of(units_.begin(), units_.end(), [&](const auto& u) {
+              return !u->report || !u->report->delivered_at_s || u->answered ||
+                     (u->idle_from && *u->idle_from <= k);
+            })) {
+          break;  // the rest ended at this period
+        }
+        if (options_.command_timeout_s > 0.0 &&
+            steady_clock::now() - start >
+                std::chrono::duration<double>(options_.command_timeout_s)) {
+          ctx_.log->error("{} of {} wheel_cmd{{{}}} in {} s: stopping", got, expected, k,
+                          options_.command_timeout_s);
+          return 1;
+        }
+        wheel_cmd_.wait(kPoll);
+      }
+      end_period();
+    }
+    return 0;
+  }
+
+  int realtime() {
+    using namespace std::chrono;
+    const auto period = duration_cast<steady_clock::duration>(duration<double>(period_s_));
+    if (options_.wait_readers) {
+      if (!wait_for_readers()) return component::stop_requested() ? 0 : 1;
+      ctx_.log->info("real time: {} robots; clock readers {}, encoder readers {}: starting",
+                     units_.size(), clock_.matched(), encoders_.matched());
+    }
+    auto next = steady_clock::now();
+    for (std::uint32_t k = 0; !component::stop_requested(); ++k) {
+      if (options_.max_periods != 0 && k >= options_.max_periods) break;
+      take_inputs();
+      if (!begin_period(k)) break;
+      ++periods_;
+      // The commands that come within half a period go to their robots (the guard judges each);
+      // the wait ends as soon as every robot's answer to this period is in.
+      const std::size_t expected = expected_answers();
+      std::size_t got = 0;
+      const auto answer_by = next + period / 2;
+      for (;;) {
+        got += take_commands(k);
+        const auto now = steady_clock::now();
+        if (got >= expected || now >= answer_by || component::stop_requested()) break;
+        wheel_cmd_.wait(answer_by - now);
+      }
+      if (got < expected) ++late_periods_;
+      unanswered_ += expected - std::min(got, expected);
+      end_period();
+      next += period;
+      if (steady_clock::now() > next) {
+        ++overruns_;
+        next = steady_clock::now();
+      }
+      std::this_thread::sleep_until(next);
+      wakeup_us_.add(to_us(steady_clock::now() - next));
+    }
+    ctx_.log->info(
+        "real time: {} periods, {} overruns, {} answers missed their half period ({} periods "
+        "with one missing)",
+        periods_, overruns_, unanswered_, late_periods_);
+    return 0;
+  }
+
+  void write_report(int rc, const robot::GuardCounters& c) {
+    nlohmann::json j;
+    j["fleet"] = ctx_.options.fleet->name;
+    j["robots"] = units_.size();
+    j["mode"] = component::to_string(ctx_.options.mode);
+    j["exit_code"] = rc;
+    j["periods"] = periods_;
+    j["commands"] = {{"accepted", c.accepted},
+                     {"non_finite", c.non_finite},
+                     {"out_of_range", c.out_of_range},
+                     {"out_of_sequence", c.out_of_sequence},
+                     {"stale", c.stale},
+                     {"watchdog_stops", c.watchdog_stops},
+                     {"estopped", c.estopped},
+                     {"foreign", commands_.foreign()}};
+    nlohmann::json robots = nlohmann::json::array();
+    for (const auto& u : units_) {
+      const Pose2& p = u->core.driver().emulator()->true_pose();
+      robots.push_back({{"name", u->name},
+                        {"periods", u->core.period()},
+                        {"unanswered", u->unanswered},
+                        {"accepted", u->core.counters().accepted},
+                        {"watchdog_stops", u->core.counters().watchdog_stops},
+                        {"true_pose", {{"x", p.x}, {"y", p.y}, {"theta", p.theta}}}});
+    }
+    j["per_robot"] = robots;
+    if (ctx_.options.mode == component::Mode::kRealtime) {
+      j["period_s"] = period_s_;
+      j["overruns"] = overruns_;
+      j["unanswered"] = unanswered_;
+      j["late_periods"] = late_periods_;
+      j["sense_to_actuate_us"] = summary_us(latency_us_);
+      j["wakeup_jitter_us"] = summary_us(wakeup_us_);
+    }
+    if (const std::string error = component::replace_file(options_.report_file, j.dump(2) + "\n");
+        !error.empty()) {
+      ctx_.log->error("--report {}", error);
+    }
+  }
+
+  Context& ctx_;
+  RobotOptions options_;
+  component::RobotIndex index_;
+  bus::Writer<bus::Clock> clock_;
+  bus::Writer<bus::EncoderSample> encoders_;
+  bus::Writer<bus::GroundTruth> truth_;
+  bus::Reader<bus::WheelCommand> wheel_cmd_;
+  bus::Reader<bus::Task> task_;
+  bus::Writer<bus::RobotStatus> status_;
+  bus::Reader<bus::EmergencyStop> estop_;
+  component::KeyedInbox<bus::WheelCommand> commands_;
+  std::vector<std::unique_ptr<Unit>> units_;
+  double period_s_ = 0.05;
+  std::uint32_t status_every_ = 20;
+  std::uint64_t periods_ = 0;
+  std::uint64_t overruns_ = 0;
+  std::uint64_t unanswered_ = 0;    ///< answers not in within half their period, all robots
+  std::uint64_t late_periods_ = 0;  ///< periods with at least one of those
+  util::Histogram latency_us_;      ///< encoders{k} written → wheel_cmd{k} taken, every robot
+  util::Histogram wakeup_us_;
+};
+
 /// --resume: the odometry's newest pose (transient local), waiting for it: the next period is
 /// the one after it, and an emulated robot goes on from there (a real one is where it is).
 bus::Pose newest_pose(Context& ctx, const RobotOptions& o) {
@@ -643,6 +1003,21 @@ std::string check_driver(const std::string& driver) {
 int run(Context& ctx, RobotOptions options) {
   if (const std::string why = check_driver(options.driver); !why.empty()) {
     throw std::invalid_argument("--driver " + why);
+  }
+  if (ctx.options.fleet) {
+    // What a fleet's robot process does not do (docs/FLEET.md).
+    if (options.driver != "emulator") {
+      throw std::invalid_argument("--driver " + options.driver +
+                                  " with --fleet: a fleet's robots are emulated; a real robot "
+                                  "runs alone (--robot)");
+    }
+    if (options.resume || ctx.options.restart != 0) {
+      throw std::invalid_argument(
+          "--fleet: a fleet's robot process does not resume (--resume, a restart): start the "
+          "fleet again");
+    }
+    FleetRobots fleet(ctx, options);
+    return fleet.run();
   }
   if (options.driver == "serial" && options.device.empty()) {
     throw std::invalid_argument("--driver serial: needs --device PATH (e.g. /dev/ttyUSB0)");

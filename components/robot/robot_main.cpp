@@ -66,5 +66,5 @@ int wmr::robot_app::main(int argc, char** argv) {
         app.add_option("--report", o.report_file,
                        "write the guard's counters, latency and jitter as JSON to FILE at exit");
       },
-      [&](wmr::component::Context& ctx) { return wmr::robot_app::run(ctx, o); });
+      [&](wmr::component::Context& ctx) { return wmr::robot_app::run(ctx, o); }, {.fleet = true});
 }

@@ -34,6 +34,7 @@
 #include "wmr/component/component.hpp"
 #include "wmr/component/convert.hpp"
 #include "wmr/component/estop.hpp"
+#include "wmr/component/fleet.hpp"
 #include "wmr/config/cli_checks.hpp"
 #include "wmr/config/task_file.hpp"
 #include "wmr/util/format.hpp"
@@ -277,6 +278,137 @@ int supervise(wmr::component::Context& ctx, Options& o) {
   return seq.ok() ? 0 : 1;
 }
 
+/// A fleet (docs/FLEET.md): every robot's task file at once, on the fleet's topics. A robot's
+/// step reports go to its own sequence; an emergency stop of one robot fails its task alone (its
+/// robot gets the idle task); the run ends when every sequence has. Exit 0 when every robot's
+/// task succeeded.
+int supervise_fleet(wmr::component::Context& ctx, Options& o) {
+  const wmr::config::Fleet& fleet = *ctx.options.fleet;
+  const double ts = ctx.run_config.period_s;
+  if (o.task_id == 0) {
+    const auto now = std::chrono::system_clock::now().time_since_epoch();
+    o.task_id = static_cast<std::uint32_t>(
+                    std::chrono::duration_cast<std::chrono::milliseconds>(now).count()) |
+                1u;
+  }
+  std::vector<wmr::supervisor::Sequencer> seqs;
+  for (const auto& r : fleet.robots) seqs.emplace_back(r.plan, r.name, o.task_id);
+  const wmr::component::RobotIndex index(ctx.options.robots);
+  bus::Writer<bus::Task> tasks(*ctx.participant, ctx.topic(bus::topics::kTask), bus::qos::kCommand);
+  bus::Writer<bus::TaskStatus> status_writer(*ctx.participant, ctx.topic(bus::topics::kTaskStatus),
+                                             bus::qos::kCommand);
+  bus::Reader<bus::TaskStatus> statuses(*ctx.participant, ctx.topic(bus::topics::kTaskStatus),
+                                        bus::qos::kCommand);
+  statuses.on_event(wmr::component::writer_watch(ctx, statuses.topic(),
+                                                 "a step cannot end until the controller is back"));
+  bus::Reader<bus::EmergencyStop> estops(*ctx.participant, ctx.topic(bus::topics::kEmergencyStop),
+                                         ctx.qos(bus::topics::kEmergencyStop));
+  std::vector<wmr::component::EstopLatch> latches(seqs.size());
+  std::vector<bool> stopped(seqs.size(), false);  // ended by an emergency stop
+  auto send = [&](const bus::Task& t) {
+    if (const auto r = tasks.write(t); r != bus::WriteResult::kOk) {
+      throw std::runtime_error("cannot send the task of robot '" + std::string(t.robot.view()) +
+                               "': " + std::string(bus::to_string(r)));
+    }
+  };
+  auto stop_robot = [&](std::size_t i) {
+    wmr::component::TaskHeader h;
+    h.robot = fleet.robots[i].name;
+    h.task_id = o.task_id;
+    h.step = seqs[i].steps_total();
+    h.steps_total = seqs[i].steps_total();
+    h.start_period = 0;
+    (void)tasks.write(wmr::component::idle_task(h));
+  };
+  if (ctx.options.restart != 0) {
+    (void)tasks.wait_for_match(1, std::chrono::seconds(5));
+    for (std::size_t i = 0; i < seqs.size(); ++i) stop_robot(i);
+    ctx.log->error("restart {}: the fleet's sequences were interrupted: every robot is stopped",
+                   ctx.options.restart);
+    (void)tasks.wait_for_acks(std::chrono::duration_cast<std::chrono::nanoseconds>(
+        std::chrono::duration<double>(o.linger_s)));
+    return 1;
+  }
+  if (!o.expect.empty() && !wait_for_components(ctx, o)) return 1;
+  ctx.log->info("fleet '{}': {} robots, task id {}", fleet.name, seqs.size(), o.task_id);
+  const auto wall_start = SteadyClock::now();
+  for (const auto& q : seqs) send(q.first());
+  std::size_t done = 0;
+  bool timed_out = false;
+  std::uint64_t foreign = 0;
+  while (done < seqs.size() && !wmr::component::stop_requested()) {
+    if (o.wall_timeout_s > 0.0 &&
+        SteadyClock::now() - wall_start > std::chrono::duration<double>(o.wall_timeout_s)) {
+      timed_out = true;
+      break;
+    }
+    bus::EmergencyStop m;
+    while (estops.take(m)) {
+      const auto i = index.find(m.robot.view());
+      if (!i || !latches[*i].update(m) || !latches[*i].engaged() || seqs[*i].done() ||
+          stopped[*i]) {
+        continue;
+      }
+      stopped[*i] = true;
+      ++done;
+      stop_robot(*i);
+      ctx.log->error("{}: task '{}' FAILED: {}", fleet.robots[*i].name, fleet.robots[*i].plan.name,
+                     latches[*i].status());
+    }
+    statuses.wait(std::chrono::milliseconds(100));
+    bus::TaskStatus s;
+    while (statuses.take(s)) {
+      if (s.task_id != o.task_id || s.source == "supervisor") continue;
+      const auto i = index.find(s.robot.view());
+      if (!i) {
+        ++foreign;
+        continue;
+      }
+      wmr::supervisor::Sequencer& q = seqs[*i];
+      if (q.done() || stopped[*i]) continue;
+      const auto report = wmr::supervisor::to_report(s);
+      if (!report || report->step != q.current()) continue;
+      const auto next = q.on_report(*report);
+      bus::TaskStatus mine = s;
+      mine.source = "supervisor";
+      (void)status_writer.write(mine);
+      ctx.log->debug("{}: step {} {} ({}) at period {}", fleet.robots[*i].name, report->step + 1,
+                     report->ok ? "succeeded" : "FAILED", report->ended_by, report->period);
+      if (next) send(*next);
+      if (q.done()) {
+        ++done;
+        ctx.log->log(q.ok() ? spdlog::level::info : spdlog::level::warn,
+                     "{}: task '{}' {} at t = {} s ({} of {} robots done)", fleet.robots[*i].name,
+                     fleet.robots[*i].plan.name, q.ok() ? "succeeded" : "FAILED",
+                     fixed(static_cast<double>(q.reports().back().period + 1) * ts), done,
+                     seqs.size());
+      }
+    }
+  }
+  const double wall = std::chrono::duration<double>(SteadyClock::now() - wall_start).count();
+  std::size_t unfinished = 0;
+  for (std::size_t i = 0; i < seqs.size(); ++i) {
+    if (seqs[i].done() || stopped[i]) continue;
+    ++unfinished;
+    stop_robot(i);
+  }
+  if (unfinished > 0) {
+    ctx.log->error("fleet '{}': {} robots' tasks {} after {} s", fleet.name, unfinished,
+                   timed_out ? "timed out (--wall-timeout-s)" : "interrupted", fixed(wall, 3));
+  }
+  if (foreign > 0) {
+    ctx.log->warn("{} task status(es) of robots not in the fleet: ignored", foreign);
+  }
+  const auto linger = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(o.linger_s));
+  wmr::component::flush_writers(ctx, linger, tasks, status_writer);
+  std::size_t ok = 0;
+  for (std::size_t i = 0; i < seqs.size(); ++i) ok += seqs[i].done() && seqs[i].ok() ? 1 : 0;
+  ctx.log->info("fleet '{}': {}/{} robots' tasks succeeded, {} s wall", fleet.name, ok, seqs.size(),
+                fixed(wall, 3));
+  return ok == seqs.size() ? 0 : 1;
+}
+
 }  // namespace
 
 int wmr::supervisor::main(int argc, char** argv) {
@@ -287,13 +419,12 @@ int wmr::supervisor::main(int argc, char** argv) {
         // The file is read while the command line is parsed: a bad file stops everything
         // before a participant exists.
         app.add_option_function<std::string>(
-               "task_file",
-               [&o](const std::string& f) {
-                 o.task_file = f;
-                 o.plan = wmr::config::load_task_file(f);
-               },
-               "task file (deploy/tasks/*.yaml)")
-            ->required();
+            "task_file",
+            [&o](const std::string& f) {
+              o.task_file = f;
+              o.plan = wmr::config::load_task_file(f);
+            },
+            "task file (deploy/tasks/*.yaml); with --fleet, the fleet file's");
         app.add_option("--task-id", o.task_id, "task id of the messages (default: from the clock)")
             ->transform(wmr::config::cli::integer(0, 4294967295u));
         app.add_option("--linger-s", o.linger_s,
@@ -306,7 +437,8 @@ int wmr::supervisor::main(int argc, char** argv) {
         }
         app.add_option("--expect", o.expect,
                        "COMPONENT@HOST: a participant to discover before the task starts "
-                       "(repeatable; default $WMR_EXPECT, comma-separated, set by the launcher)");
+                       "(repeatable; default $WMR_EXPECT, comma-separated, set by the launcher)")
+            ->allow_extra_args(false);
         app.add_option("--discovery-timeout-s", o.discovery_timeout_s,
                        "give up (exit 1, naming the missing) when the expected components are "
                        "not all discovered after this long")
@@ -317,5 +449,16 @@ int wmr::supervisor::main(int argc, char** argv) {
             ->capture_default_str()
             ->check(wmr::config::cli::seconds());
       },
-      [&](wmr::component::Context& ctx) { return supervise(ctx, o); });
+      [&](wmr::component::Context& ctx) {
+        if (ctx.options.fleet) {
+          if (o.plan) {
+            throw std::invalid_argument("task file " + o.task_file +
+                                        " with --fleet: the fleet file names each robot's task");
+          }
+          return supervise_fleet(ctx, o);
+        }
+        if (!o.plan) throw std::invalid_argument("a task file is required (or --fleet FILE)");
+        return supervise(ctx, o);
+      },
+      {.fleet = true});
 }

@@ -3,7 +3,9 @@
      The same four profiles for the cyclonedds backend are in cyclonedds_qos.yaml; the test
      bus_qos_files_agree checks that both files say the same. Participant, transport and discovery
      settings are not here: they are in deploy/dds/ (loopback-only by default).
-     Durations: sec + nanosec. See docs/BUS.md. -->
+     Durations: sec + nanosec. See docs/BUS.md.
+     Every profile allows 1024 instances (Fast DDS's default is 10): a fleet's topics carry one
+     instance per robot (docs/FLEET.md, at most 1000 robots). -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <!-- radio: best effort, keep last 1: a stale command is dropped, never queued. Deadline 75 ms = 1.5 T_s: a
@@ -11,6 +13,7 @@
     <data_writer profile_name="radio">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -34,6 +37,7 @@
     <data_writer profile_name="radio_flow">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -62,6 +66,7 @@
     <data_writer profile_name="state">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -91,6 +96,7 @@
     <data_writer profile_name="command">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos><max_samples>65536</max_samples><max_instances>1024</max_instances><max_samples_per_instance>64</max_samples_per_instance></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -117,6 +123,7 @@
     <data_writer profile_name="telemetry">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos>
+        <resourceLimitsQos><max_samples>204800</max_samples><max_instances>1024</max_instances><max_samples_per_instance>200</max_samples_per_instance></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -147,8 +154,8 @@
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
         <resourceLimitsQos>
-          <max_samples>20000</max_samples>
-          <max_instances>10</max_instances>
+          <max_samples>2048000</max_samples>
+          <max_instances>1024</max_instances>
           <max_samples_per_instance>2000</max_samples_per_instance>
           <allocated_samples>100</allocated_samples>
         </resourceLimitsQos>
@@ -184,6 +191,7 @@
     <data_writer profile_name="monitor">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+        <resourceLimitsQos><max_samples>16384</max_samples><max_instances>1024</max_instances><max_samples_per_instance>16</max_samples_per_instance></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -207,6 +215,7 @@
     <data_writer profile_name="monitor_latched">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -228,6 +237,7 @@
     <data_reader profile_name="radio">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -249,6 +259,7 @@
     <data_reader profile_name="radio_flow">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -270,6 +281,7 @@
     <data_reader profile_name="state">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -292,6 +304,7 @@
     <data_reader profile_name="command">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>64</depth></historyQos>
+        <resourceLimitsQos><max_samples>65536</max_samples><max_instances>1024</max_instances><max_samples_per_instance>64</max_samples_per_instance></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -314,6 +327,7 @@
     <data_reader profile_name="telemetry">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>200</depth></historyQos>
+        <resourceLimitsQos><max_samples>204800</max_samples><max_instances>1024</max_instances><max_samples_per_instance>200</max_samples_per_instance></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -335,6 +349,12 @@
     <data_reader profile_name="lockstep">
       <topic>
         <historyQos><kind>KEEP_ALL</kind></historyQos>
+        <resourceLimitsQos>
+          <max_samples>2048000</max_samples>
+          <max_instances>1024</max_instances>
+          <max_samples_per_instance>2000</max_samples_per_instance>
+          <allocated_samples>100</allocated_samples>
+        </resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -359,6 +379,7 @@
     <data_reader profile_name="monitor">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>16</depth></historyQos>
+        <resourceLimitsQos><max_samples>16384</max_samples><max_instances>1024</max_instances><max_samples_per_instance>16</max_samples_per_instance></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -380,6 +401,7 @@
     <data_reader profile_name="monitor_latched">
       <topic>
         <historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>

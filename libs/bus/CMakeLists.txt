@@ -61,8 +61,10 @@ target_compile_definitions(wmr_bus_common PRIVATE WMR_BUS_DEPLOY_DIR="${PROJECT_
 target_link_libraries(wmr_bus_common PUBLIC Threads::Threads
                                      PRIVATE yaml-cpp tinyxml2::tinyxml2 OpenSSL::Crypto
                                              wmr_warnings)
-# yaml_reader.hpp (header-only) from libs/config: one duplicate-key check for every YAML file
-target_include_directories(wmr_bus_common PRIVATE ${PROJECT_SOURCE_DIR}/libs/config/include)
+# yaml_reader.hpp from libs/config (one duplicate-key check for every YAML file) and util/names.hpp
+# from libs/core (the robot name rule), both header-only
+target_include_directories(wmr_bus_common PRIVATE ${PROJECT_SOURCE_DIR}/libs/config/include
+                                              ${PROJECT_SOURCE_DIR}/libs/core/include)
 
 set(WMR_BUS_BACKENDS "")
 if(WMR_BUS_FASTDDS)

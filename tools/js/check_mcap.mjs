@@ -62,7 +62,8 @@ function enumName(defs, enumType, value) {
   return c.name.startsWith(prefix) ? c.name.slice(prefix.length).toLowerCase() : c.name;
 }
 function asJson(defs, field, value) {
-  if (field.isArray) return value.map((v) => asJson(defs, { ...field, isArray: false }, v));
+  // Array.from: a sequence of a primitive type decodes to a typed array (Uint16Array, ...).
+  if (field.isArray) return Array.from(value, (v) => asJson(defs, { ...field, isArray: false }, v));
   if (field.enumType) return enumName(defs, field.enumType, value);
   if (field.isComplex) {
     const t = byName(defs).get(field.type);

@@ -43,6 +43,7 @@
 #include "sim/report.hpp"
 #include "wmr/component/component.hpp"
 #include "wmr/config/cli_checks.hpp"
+#include "wmr/config/fleet_file.hpp"
 #include "wmr/config/run_settings.hpp"
 #include "wmr/config/task_file.hpp"
 
@@ -76,6 +77,8 @@ struct Options {
   std::string discovery = "peers";      ///< peers | server (Fast DDS discovery server)
   std::vector<std::string> host_rates;  ///< --host-rate HOST=RATE (netns)
   std::string secure;                   ///< --secure DIR: DDS Security (docs/SECURITY.md)
+  std::string fleet_file;               ///< --fleet FILE (docs/FLEET.md)
+  std::optional<wmr::config::Fleet> fleet;
 };
 
 /// --hosts netns: the three machines of a lab set-up, in network namespaces of this one.
@@ -88,8 +91,13 @@ wmr::launch::Deployment make_deployment(const Options& o, const wmr::task::Plan&
   const std::string pose = wmr::launch::shortest(plan.initial_pose.x) + "," +
                            wmr::launch::shortest(plan.initial_pose.y) + "," +
                            wmr::launch::shortest(plan.initial_pose.theta);
-  std::vector<std::string> common{"--robot",   o.robot,   "--mode", o.mode,
-                                  "--profile", o.profile, "--seed", std::to_string(o.seed)};
+  std::vector<std::string> common{"--mode",  o.mode,   "--profile",
+                                  o.profile, "--seed", std::to_string(o.seed)};
+  if (o.fleet) {
+    common.insert(common.begin(), {"--fleet", fs::absolute(o.fleet_file).string()});
+  } else {
+    common.insert(common.begin(), {"--robot", o.robot});
+  }
   for (const auto& s : o.sets) {
     common.push_back("--set");
     common.push_back(s);
@@ -108,23 +116,39 @@ wmr::launch::Deployment make_deployment(const Options& o, const wmr::task::Plan&
   d.grace_s = o.grace_s;
   d.backend = o.backend;
   // The recorder first: the robot waits for it (a clock reader) before it starts.
-  d.components.push_back(component("recorder", {"--out", recording.string(), "--task-file",
-                                                fs::absolute(o.task_file).string()}));
-  d.components.push_back(component("odometry", {"--initial-pose", pose}));
+  d.components.push_back(component("recorder", {"--out", recording.string()}));
+  if (!o.fleet) {
+    d.components.back().args.insert(d.components.back().args.end(),
+                                    {"--task-file", fs::absolute(o.task_file).string()});
+  }
+  // A fleet's robots start where their task files (or the fleet file) say.
+  d.components.push_back(component("odometry", {}));
+  if (!o.fleet)
+    d.components.back().args.insert(d.components.back().args.end(), {"--initial-pose", pose});
   // Real time: the estimate a restarted odometry goes on from (docs/RELIABILITY.md).
-  if (o.mode == "realtime") {
+  if (o.mode == "realtime" && !o.fleet) {
     d.components.back().args.insert(d.components.back().args.end(),
                                     {"--state-file", (run_dir / "odometry.state").string()});
   }
   d.components.push_back(component("planner", {}));
-  d.components.push_back(component("controller", {"--initial-pose", pose}));
+  d.components.push_back(component("controller", {}));
+  if (!o.fleet)
+    d.components.back().args.insert(d.components.back().args.end(), {"--initial-pose", pose});
   d.components.back().ok_exit = {0, 1};  // 1: a step failed (the supervisor says so too)
-  std::vector<std::string> supervisor{o.task_file};
+  std::vector<std::string> supervisor;
+  if (!o.fleet) supervisor.push_back(o.task_file);
   if (o.mode == "realtime") {
     // In real time a run that cannot progress (a network that carries too little) would wait
     // for ever: it fails once the plan's longest possible duration has passed 1.5 times over.
     double longest = 0.0;
     for (const auto& s : plan.steps) longest += s.end.max_duration_s;
+    if (o.fleet) {
+      for (const auto& r : o.fleet->robots) {
+        double one = 0.0;
+        for (const auto& s : r.plan.steps) one += s.end.max_duration_s;
+        longest = std::max(longest, one);
+      }
+    }
     supervisor.insert(supervisor.end(),
                       {"--wall-timeout-s", wmr::launch::shortest(1.5 * longest + 10.0)});
   }
@@ -133,9 +157,9 @@ wmr::launch::Deployment make_deployment(const Options& o, const wmr::task::Plan&
   // encoders 2 (odometry, recorder): a reader that matched late would miss period 0.
   // --report: the guard's final counters, written at the robot's exit (the recorder may stop
   // before the robot's last robot_status).
-  std::vector<std::string> robot{
-      "--initial-pose",      pose, "--wait-for", "3",
-      "--wait-for-encoders", "2",  "--report",   (run_dir / "robot.json").string()};
+  std::vector<std::string> robot{"--wait-for", "3",        "--wait-for-encoders",
+                                 "2",          "--report", (run_dir / "robot.json").string()};
+  if (!o.fleet) robot.insert(robot.begin(), {"--initial-pose", pose});
   if (o.driver == "serial") {
     // The wheel boards on a pty of their own; the robot reaches it through a link in the run's
     // folder, reopening it until the board has made it (--reconnect).
@@ -216,15 +240,64 @@ wmr::run::TruthSource truth_source(const Options& o, const wmr::task::Plan& plan
   return t;
 }
 
+/// A fleet's recording, robot by robot: each robot's run as `wmr sim --task <its task> --seed
+/// <seed + its index>` reports it (docs/FLEET.md). Exit 0 when every robot's task succeeded.
+int report_fleet(const Options& o, const fs::path& recording, int supervisor_rc) {
+  std::vector<wmr::sim::RunResult> results;
+  bool all_ok = true;
+  for (std::size_t i = 0; i < o.fleet->robots.size(); ++i) {
+    const wmr::config::FleetRobot& robot = o.fleet->robots[i];
+    const auto config =
+        wmr::config::build_run_config(o.profile, o.seed + robot.seed_offset, o.sets);
+    auto rebuilt = wmr::run::rebuild(recording, {robot.name, o.fleet->name, i}, robot.plan, config,
+                                     o.mode == "lockstep");
+    for (const auto& w : rebuilt.warnings) {
+      std::cerr << "wmr run: warning: " << robot.name << ": " << w << "\n";
+    }
+    all_ok = all_ok && rebuilt.result.ok;
+    results.push_back(std::move(rebuilt.result));
+  }
+  if (o.json) {
+    nlohmann::json j = nlohmann::json::array();
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      j.push_back({{"robot", o.fleet->robots[i].name}, {"run", wmr::report::to_json(results[i])}});
+    }
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cerr << "wmr run: one row per robot, in the fleet file's order\n";
+    std::cout << wmr::report::table(results);
+  }
+  if (all_ok != (supervisor_rc == 0)) {
+    std::cerr << "wmr run: the supervisor's exit code (" << supervisor_rc
+              << ") disagrees with the recording\n";
+  }
+  return all_ok ? 0 : 1;
+}
+
 int run(Options& o) {
   // Everything is checked before anything starts.
   wmr::task::Plan plan;
   wmr::sim::RunConfig config;
   try {
-    plan = wmr::config::load_task_file(o.task_file);
+    if (o.task_file.empty() == o.fleet_file.empty()) {
+      std::cerr << "wmr run: give a task file or --fleet FILE (one of the two)\n";
+      return 2;
+    }
+    if (!o.fleet_file.empty()) {
+      o.fleet = wmr::config::load_fleet_file(o.fleet_file);
+      plan = o.fleet->robots.front().plan;
+      plan.name = o.fleet->name;
+    } else {
+      plan = wmr::config::load_task_file(o.task_file);
+    }
     config = wmr::config::build_run_config(o.profile, o.seed, o.sets);
   } catch (const std::exception& e) {
     std::cerr << "wmr run: " << e.what() << "\n";
+    return 2;
+  }
+  if (o.fleet && o.driver != "emulator") {
+    std::cerr << "wmr run: --fleet with --driver " << o.driver
+              << ": a fleet's robots are emulated (docs/FLEET.md)\n";
     return 2;
   }
   if (!o.board_args.empty() && o.driver != "serial") {
@@ -262,10 +335,11 @@ int run(Options& o) {
                  "--board-arg=--drop-bytes=P for a lossy serial link\n";
     return 2;
   }
+  if (o.fleet && !o.from_recording.empty()) return report_fleet(o, o.from_recording, 0);
   if (!o.from_recording.empty()) {
     // Report a recording again (the options must be those of its run: profile, seed, --set).
     auto rebuilt = wmr::run::rebuild(
-        o.from_recording, o.robot, plan, config, o.mode == "lockstep",
+        o.from_recording, {o.robot, o.robot, 0}, plan, config, o.mode == "lockstep",
         truth_source(o, plan, fs::path(o.from_recording).replace_extension(".board.jsonl")));
     for (const auto& w : rebuilt.warnings) std::cerr << "wmr run: warning: " << w << "\n";
     const auto& r = rebuilt.result;
@@ -400,10 +474,17 @@ int run(Options& o) {
       return kRecordingIncomplete;
     }
   }
+  if (o.fleet) {
+    std::cerr << "wmr run: fleet " << o.fleet->name << " (" << o.fleet->robots.size()
+              << " robots) in " << o.mode << " mode, domain " << *lo.domain << ": " << wall
+              << " s wall\n";
+    return report_fleet(o, recording, rc);
+  }
   std::optional<wmr::run::Rebuilt> rebuilt_or;
   try {
-    rebuilt_or = wmr::run::rebuild(recording, o.robot, plan, config, o.mode == "lockstep",
-                                   truth_source(o, plan, rec_dir / "board.jsonl"));
+    rebuilt_or =
+        wmr::run::rebuild(recording, {o.robot, o.robot, 0}, plan, config, o.mode == "lockstep",
+                          truth_source(o, plan, rec_dir / "board.jsonl"));
   } catch (const std::exception& e) {
     if (rc == 0) throw;
     // The supervisor failed before the task began (it said why above, e.g. a component
@@ -446,7 +527,11 @@ int run(Options& o) {
 int main(int argc, char** argv) {
   CLI::App app{"wmr-run: a task file on the distributed system, reported as wmr sim reports it"};
   Options o;
-  app.add_option("task_file", o.task_file, "task file (deploy/tasks/*.yaml)")->required();
+  auto* task_opt = app.add_option("task_file", o.task_file, "task file (deploy/tasks/*.yaml)");
+  app.add_option("--fleet", o.fleet_file,
+                 "FILE: run a fleet (deploy/fleets/*.yaml, docs/FLEET.md): every robot its own "
+                 "task; reported robot by robot")
+      ->excludes(task_opt);
   app.add_option("--backend", o.backend, "DDS backend of every component")
       ->check(CLI::IsMember({"fastdds", "cyclonedds"}));
   app.add_option("--backend-of", o.backend_of,

@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "wmr/component/convert.hpp"
+#include "wmr/component/fleet.hpp"
 #include "wmr/telemetry/reader.hpp"
 #include "wmr/util/format.hpp"
 
@@ -26,6 +27,19 @@ Pose2 pose_of(const M& m) {
 
 bool is_end_reason(const std::string& m) {
   return m == "time" || m == "timeout" || m == "distance" || m == "terminal_bounds";
+}
+
+/// The samples of `who` on its topic `suffix`: on a fleet's topics, those of its key.
+template <class T>
+std::vector<telemetry::Stamped<T>> read_of(const telemetry::Recording& rec, const RobotOf& who,
+                                           const std::string& suffix) {
+  auto all = rec.read<T>(who.prefix, suffix);
+  if constexpr (requires(const T& m) { m.robot.view(); }) {
+    if (who.prefix != who.robot) {
+      std::erase_if(all, [&](const auto& s) { return s.msg.robot.view() != who.robot; });
+    }
+  }
+  return all;
 }
 
 /// Samples by seq (the newest of a seq wins: a swapped robot may restart its count).
@@ -62,25 +76,25 @@ void fill_command(const bus::ControlState& m, sim::TraceRow& row) {
 
 }  // namespace
 
-Rebuilt rebuild(const fs::path& file, const std::string& robot, const task::Plan& plan,
+Rebuilt rebuild(const fs::path& file, const RobotOf& who, const task::Plan& plan,
                 const sim::RunConfig& config, bool strict, const TruthSource& truth_source) {
   Rebuilt out;
   std::map<std::string, std::uint64_t> skipped;  // lenient: periods without a sample, by topic
   const double ts = config.period_s;
   const auto rec = telemetry::Recording::open(file);
-  const auto tasks = rec.read<bus::Task>(robot, "task");
-  const auto statuses = rec.read<bus::TaskStatus>(robot, "task_status");
+  const auto tasks = read_of<bus::Task>(rec, who, "task");
+  const auto statuses = read_of<bus::TaskStatus>(rec, who, "task_status");
   std::map<std::uint64_t, Pose2> truth;
   if (truth_source.by_period) {
     truth = *truth_source.by_period;
   } else if (!truth_source.estimate) {
-    for (const auto& [k, m] : by_seq(rec.read<bus::GroundTruth>(robot, "ground_truth")))
+    for (const auto& [k, m] : by_seq(read_of<bus::GroundTruth>(rec, who, "ground_truth")))
       truth[k] = pose_of(m);
   }
-  const auto clock = by_seq(rec.read<bus::Clock>(robot, "clock"));
-  const auto cs = by_seq(rec.read<bus::ControlState>(robot, "control_state"));
+  const auto clock = by_seq(read_of<bus::Clock>(rec, who, "clock"));
+  const auto cs = by_seq(read_of<bus::ControlState>(rec, who, "control_state"));
   std::map<std::uint64_t, Pose2> pose;
-  for (const auto& p : rec.read<bus::Pose>(robot, "pose")) pose[p.msg.seq] = pose_of(p.msg);
+  for (const auto& p : read_of<bus::Pose>(rec, who, "pose")) pose[p.msg.seq] = pose_of(p.msg);
 
   // The task of this run: the newest task message's id.
   if (tasks.empty()) throw std::runtime_error("recording: no task message in " + file.string());
@@ -102,7 +116,7 @@ Rebuilt rebuild(const fs::path& file, const std::string& robot, const task::Plan
   }
   for (const auto& [step, end] : end_by_supervisor) end_of.emplace(step, end);
   std::map<std::pair<std::uint64_t, std::uint64_t>, bus::ReferenceSample> ref;  // (step, seq)
-  for (const auto& [_, m] : rec.read<bus::ReferenceSample>(robot, "reference")) {
+  for (const auto& [_, m] : read_of<bus::ReferenceSample>(rec, who, "reference")) {
     if (m.task_id == task_id) ref[{m.step, m.seq}] = m;
   }
 
@@ -168,7 +182,7 @@ Rebuilt rebuild(const fs::path& file, const std::string& robot, const task::Plan
       }
       const auto ck = clock.find(k);
       if (ck != clock.end()) {
-        row.measured = ck->second.measured;
+        row.measured = component::robot_measured(ck->second, who.index);
       } else {
         // Real time only: pose{k} exists exactly when period k was measured (the odometry
         // answers every encoders{k}).
@@ -263,7 +277,7 @@ Rebuilt rebuild(const fs::path& file, const std::string& robot, const task::Plan
   r.metrics.frames_lost = unmeasured;
   // The robot's command guard: its last robot_status (published at its exit with the final
   // counters), so that a run whose commands were all refused does not look like a success.
-  const auto rs = rec.read<bus::RobotStatus>(robot, "robot_status");
+  const auto rs = read_of<bus::RobotStatus>(rec, who, "robot_status");
   if (rs.empty()) {
     out.warnings.push_back("no robot_status: the guard's counters are unknown (0 in the report)");
   } else {

@@ -44,7 +44,14 @@ struct TruthSource {
   std::optional<std::map<std::uint64_t, Pose2>> by_period;
   bool estimate = false;
 };
-Rebuilt rebuild(const std::filesystem::path& file, const std::string& robot, const task::Plan& plan,
+/// Whose samples: `robot` (the key) on the topics `<prefix>/...` — a fleet's name and the robot's
+/// index in it (docs/FLEET.md), or the robot's own name and 0.
+struct RobotOf {
+  std::string robot;
+  std::string prefix;
+  std::size_t index = 0;
+};
+Rebuilt rebuild(const std::filesystem::path& file, const RobotOf& who, const task::Plan& plan,
                 const sim::RunConfig& config, bool strict = true, const TruthSource& truth = {});
 
 }  // namespace wmr::run

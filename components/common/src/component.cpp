@@ -23,6 +23,7 @@
 
 #include "wmr/bus/topics.hpp"
 #include "wmr/config/cli_checks.hpp"
+#include "wmr/config/fleet_file.hpp"
 #include "wmr/config/run_settings.hpp"
 #include "wmr/config/task_file.hpp"
 
@@ -128,12 +129,24 @@ std::string_view to_string(Mode m) {
   return m == Mode::kLockstep ? "lockstep" : "realtime";
 }
 
-void add_common_options(CLI::App& app, CommonOptions& o, bool multi_robot) {
-  if (multi_robot) {
-    app.add_option("--robot", o.robots, "robot name (repeat for several robots)")
-        ->default_str("mario");
+void add_common_options(CLI::App& app, CommonOptions& o, Serves serves) {
+  CLI::Option* robot = nullptr;
+  if (serves.several) {
+    robot = app.add_option("--robot", o.robots, "robot name (repeat for several robots)")
+                ->default_str("mario");
   } else {
-    app.add_option("--robot", o.robot, "robot name (topics <robot>/...)")->capture_default_str();
+    robot = app.add_option("--robot", o.robot, "robot name (topics <robot>/...)")
+                ->capture_default_str();
+  }
+  if (serves.fleet) {
+    app.add_option_function<std::string>(
+           "--fleet",
+           [&o](const std::string& f) {
+             o.fleet = std::make_shared<const config::Fleet>(config::load_fleet_file(f));
+           },
+           "FILE: serve the robots of a fleet file (docs/FLEET.md): topics <fleet>/..., one "
+           "instance per robot")
+        ->excludes(robot);
   }
   app.add_option("--backend", o.backend, "fastdds|cyclonedds (default $WMR_BACKEND, else fastdds)");
   app.add_option_function<std::string>(
@@ -168,7 +181,9 @@ void add_common_options(CLI::App& app, CommonOptions& o, bool multi_robot) {
   app.add_option("--seed", o.seed, "random seed of the run")
       ->capture_default_str()
       ->transform(wmr::config::cli::integer(0, UINT64_MAX));
-  app.add_option("--set", o.sets, "run setting key=value (as wmr sim --set)");
+  // One value per --set: a positional argument after it (a task file) is not taken as a setting.
+  app.add_option("--set", o.sets, "run setting key=value (as wmr sim --set; repeatable)")
+      ->allow_extra_args(false);
   app.add_option("--log-level", o.log_level, "trace|debug|info|warn|error|critical|off")
       ->capture_default_str()
       ->check(
@@ -196,7 +211,12 @@ void add_initial_pose_option(CLI::App& app, Pose2& pose) {
 }
 
 std::string Context::topic(std::string_view suffix) const {
-  return bus::topic_name(options.robot, suffix);
+  return bus::topic_name(options.fleet ? options.fleet->name : options.robot, suffix);
+}
+
+std::vector<std::string> Context::topic_prefixes() const {
+  if (options.fleet) return {options.fleet->name};
+  return options.robots;
 }
 
 std::string_view Context::qos(std::string_view suffix) const {
@@ -370,7 +390,7 @@ bool sleep_until_or_stop(std::chrono::steady_clock::time_point deadline) noexcep
 
 int run_main(std::string_view component, int argc, char** argv,
              const std::function<void(CLI::App&)>& add_options,
-             const std::function<int(Context&)>& run, bool multi_robot) {
+             const std::function<int(Context&)>& run, Serves serves) {
   const std::string name(component);
   CLI::App app{"wmr-" + name + ": a process of the wmr system (docs/COMPONENTS.md)", "wmr-" + name};
   Context ctx;
@@ -391,7 +411,7 @@ int run_main(std::string_view component, int argc, char** argv,
     std::fprintf(stderr, "wmr-%s: %s\n", name.c_str(), e.what());
     return 2;
   }
-  add_common_options(app, ctx.options, multi_robot);
+  add_common_options(app, ctx.options, serves);
   if (add_options) add_options(app);
   try {
     app.parse(argc, argv);
@@ -401,9 +421,14 @@ int run_main(std::string_view component, int argc, char** argv,
     std::fprintf(stderr, "wmr-%s: %s\n", name.c_str(), e.what());
     return 2;
   }
-  if (multi_robot) {
+  if (ctx.options.fleet) {
+    ctx.options.robots = ctx.options.fleet->names();
+    ctx.options.robot = ctx.options.robots.front();
+  } else if (serves.several) {
     if (ctx.options.robots.empty()) ctx.options.robots.push_back(ctx.options.robot);
     ctx.options.robot = ctx.options.robots.front();
+  } else {
+    ctx.options.robots = {ctx.options.robot};
   }
 
   auto log = spdlog::stderr_color_mt(name);
@@ -427,7 +452,7 @@ int run_main(std::string_view component, int argc, char** argv,
                                     std::strerror(errno) + " (needs root or CAP_IPC_LOCK)");
       }
     }
-    for (const auto& r : multi_robot ? ctx.options.robots : std::vector{ctx.options.robot}) {
+    for (const auto& r : ctx.options.robots) {
       if (!bus::is_valid_robot_name(r)) {
         throw std::invalid_argument("--robot '" + r +
                                     "': expected 1-32 characters of [A-Za-z0-9_], starting "

@@ -1,6 +1,7 @@
 #include "wmr/bus/messages.hpp"
 
 #include "wmr/bus/topics.hpp"
+#include "wmr/util/names.hpp"
 
 namespace wmr::bus {
 
@@ -10,13 +11,8 @@ std::string_view monitor_profile(const TopicInfo& info) noexcept {
 }
 
 bool is_valid_robot_name(std::string_view robot) noexcept {
-  if (robot.empty() || robot.size() > kRobotNameMax) return false;
-  const auto is_alpha = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); };
-  if (!is_alpha(robot.front())) return false;
-  for (const char c : robot) {
-    if (!is_alpha(c) && !(c >= '0' && c <= '9') && c != '_') return false;
-  }
-  return true;
+  static_assert(kRobotNameMax == util::kRobotNameMax, "the IDL's robot bound is the name rule's");
+  return util::is_valid_robot_name(robot);
 }
 
 std::string topic_name(std::string_view robot, std::string_view suffix) {

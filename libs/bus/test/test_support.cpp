@@ -222,6 +222,7 @@ Clock make_sample<Clock>(int i) {
   m.sim_time_ns = 50'000'000LL * (i + 3);
   m.step = u(i, 3);
   m.measured = true;
+  m.unmeasured = {static_cast<std::uint16_t>(i + 1), 999};
   return m;
 }
 

@@ -138,7 +138,7 @@ TEST(Codec, EveryTopicTypeRoundTrips) {
   st.state = bus::TaskState::kCancelled;
   st.message.assign_truncated("terminal_bounds");
   EXPECT_EQ(decode<bus::TaskStatus>(encode(st)), st);
-  bus::Clock c{42, 2'100'000'000, 42, true};
+  bus::Clock c{42, 2'100'000'000, 42, false, {3, 999}};
   EXPECT_EQ(decode<bus::Clock>(encode(c)), c);
   bus::EncoderSample e;
   e.seq = 4'000'000'000u;

@@ -33,6 +33,9 @@ class App;
 namespace spdlog {
 class logger;
 }
+namespace wmr::config {
+struct Fleet;
+}
 
 namespace wmr::component {
 
@@ -50,8 +53,12 @@ void check_topic_patterns(const std::vector<std::string>& patterns,
 
 /// The options every process takes (docs/COMPONENTS.md).
 struct CommonOptions {
-  std::string robot = "mario";  ///< --robot (the controller may take several)
-  std::vector<std::string> robots;
+  std::string robot = "mario";      ///< --robot (the controller may take several); a fleet's first
+  std::vector<std::string> robots;  ///< every robot served (a fleet's, in its file's order)
+  /// --fleet FILE (docs/FLEET.md): the robots of a fleet file instead of --robot; topics
+  /// `<fleet>/<suffix>`, one keyed instance per robot. Null: no fleet (each robot's topics are
+  /// `<robot>/<suffix>`).
+  std::shared_ptr<const config::Fleet> fleet;
   std::string backend;       ///< --backend; empty: $WMR_BACKEND, else fastdds
   std::uint32_t domain = 0;  ///< --domain; default $WMR_DOMAIN, else 0
   std::string dds_profile;   ///< --dds-profile; default $WMR_DDS_PROFILE, else loopback only
@@ -87,8 +94,15 @@ bool is_robot_participant(std::string_view name);
 /// True for the participant name of the emergency-stop tool: "wmr-estop" or "estop@<host>".
 bool is_estop_participant(std::string_view name);
 
-/// Adds the common options to `app`. `multi_robot`: --robot may repeat (the controller).
-void add_common_options(CLI::App& app, CommonOptions& options, bool multi_robot = false);
+/// Which robots a component serves: `several`: --robot may repeat (the controller, the
+/// recorder); `fleet`: --fleet FILE is taken (docs/FLEET.md).
+struct Serves {
+  bool several = false;
+  bool fleet = false;
+};
+
+/// Adds the common options to `app`.
+void add_common_options(CLI::App& app, CommonOptions& options, Serves serves = {});
 
 /// Adds `--initial-pose x,y,theta` (m, m, rad) and `--initial-pose-from TASK_FILE` (the task
 /// file's `initial_pose`, so that a deployment names it once); the two exclude each other.
@@ -117,8 +131,10 @@ struct Context {
   sim::RunConfig run_config;  ///< build_run_config(profile, seed, sets)
   std::shared_ptr<bus::Participant> participant;
   std::shared_ptr<spdlog::logger> log;
-  /// "<robot>/<suffix>" for the first (or only) robot.
+  /// "<robot>/<suffix>" for the first (or only) robot; "<fleet>/<suffix>" in a fleet.
   [[nodiscard]] std::string topic(std::string_view suffix) const;
+  /// The first parts of the topics served: the fleet's name, else every robot's.
+  [[nodiscard]] std::vector<std::string> topic_prefixes() const;
   /// The QoS profile of topic `suffix` in this mode, for its writers and readers alike. Real
   /// time: the topic table's (`radio`, `state`, `telemetry`, `command`). Lockstep: `lockstep`
   /// (reliable, keep all, transient local) for every per-period topic, so that no consumer, the
@@ -209,6 +225,6 @@ bool sleep_until_or_stop(std::chrono::steady_clock::time_point deadline) noexcep
 /// is logged and gives exit code 2; `--help` gives 0.
 int run_main(std::string_view component, int argc, char** argv,
              const std::function<void(CLI::App&)>& add_options,
-             const std::function<int(Context&)>& run, bool multi_robot = false);
+             const std::function<int(Context&)>& run, Serves serves = {});
 
 }  // namespace wmr::component

@@ -95,6 +95,9 @@ class RobotServer {
   [[nodiscard]] bool failed() const { return failed_; }
   [[nodiscard]] bool running() const { return running_; }
   [[nodiscard]] int exit_code() const { return failed_ || (running_ && !done_) ? 1 : 0; }
+  /// Real time: control_state goes to `out` instead of the bus, for the group to write once
+  /// every robot's command of the pass is out (commands before telemetry).
+  void defer_control_state(std::vector<bus::ControlState>* out) { deferred_ = out; }
 
   /// The summary line (info for a lone robot, debug in a fleet).
   void log_summary(bool info) const {
@@ -403,9 +406,13 @@ class RobotServer {
       ++stepped_;
       ctx_.write(wheel_cmd_, component::to_wheel_command(robot_, *pose_k_, stamp(*pose_k_),
                                                          out.output.command.wheels));
-      ctx_.write(control_state_,
-                 component::to_control_state(robot_, *pose_k_, stamp(*pose_k_), current_.task_id,
-                                             current_.law.view(), out, overruns_));
+      const bus::ControlState state = component::to_control_state(
+          robot_, *pose_k_, stamp(*pose_k_), current_.task_id, current_.law.view(), out, overruns_);
+      if (deferred_ != nullptr) {
+        deferred_->push_back(state);
+      } else {
+        ctx_.write(control_state_, state);
+      }
       if (out.ended) {
         running_ = false;
         if (!out.ok) failed_ = true;
@@ -453,6 +460,7 @@ class RobotServer {
   // newer than the one in force (same time and end as it began, the law afresh from the pose)
   // and dropped if older; an idle task, or one that has not begun, goes the usual way.
   bool resume_ = false;
+  std::vector<bus::ControlState>* deferred_ = nullptr;
   std::optional<steady_clock::time_point> resume_until_;
   std::optional<std::pair<std::uint32_t, std::uint32_t>> resumed_;  ///< (start_period, step)
 };
@@ -545,6 +553,9 @@ class Group {
     endpoints_.tasks.set_auto_drain(false);
     endpoints_.poses.set_auto_drain(false);
     endpoints_.references.set_auto_drain(false);
+    // Every robot's command of a pass goes out before the pass's telemetry.
+    std::vector<bus::ControlState> states;
+    for (const auto& s : servers_) s->defer_control_state(&states);
     bool had_writer = false;
     while (!component::stop_requested()) {
       endpoints_.tasks.drain();
@@ -557,6 +568,8 @@ class Group {
         fresh = s->realtime_once() == Pass::kStepped || fresh;
         all_done = all_done && s->done();
       }
+      for (const auto& m : states) ctx_.write(endpoints_.control_state, m);
+      states.clear();
       if (all_done) return exit_code();
       if (fresh) {
         had_writer = true;

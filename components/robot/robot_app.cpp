@@ -742,6 +742,8 @@ class FleetRobots {
     c.sim_time_ns = component::period_stamp_ns(k, period_s_);
     c.measured = true;
     bool any = false;
+    // The reports first, then the one clock, then the telemetry: the control loop's inputs are
+    // out before the ground truth of any robot.
     for (std::size_t i = 0; i < units_.size(); ++i) {
       Unit& u = *units_[i];
       if (!u.ended && u.idle_from && *u.idle_from <= k) u.ended = true;
@@ -749,27 +751,29 @@ class FleetRobots {
       if (u.ended) continue;
       any = true;
       const robot::RobotCore::Report r = u.core.begin_period();
-      const std::int64_t stamp = c.sim_time_ns;
       if (r.delivered_at_s) {
         bus::EncoderSample e = component::to_message(r.sample, u.name);
         e.seq = k;
-        e.stamp_ns = stamp;
+        e.stamp_ns = c.sim_time_ns;
         u.sensed_at = steady_clock::now();
         ctx_.write(encoders_, e);
       } else {
         c.measured = false;
         c.unmeasured.push_back(static_cast<std::uint16_t>(i));
       }
-      const robot::Emulator* emu = u.core.driver().emulator();
-      ctx_.write(truth_,
-                 component::to_ground_truth(u.name, k, stamp, emu->true_pose(), emu->true_twist()));
       u.answered = false;
       u.report = r;
-      if ((k - u.core.first_period()) % status_every_ == 0) publish_status(u);
     }
     if (!any) return false;
-    // Every robot ended but those unmeasured: the list names them; all measured: empty.
     ctx_.write(clock_, c);
+    for (auto& up : units_) {
+      Unit& u = *up;
+      if (!u.report) continue;
+      const robot::Emulator* emu = u.core.driver().emulator();
+      ctx_.write(truth_, component::to_ground_truth(u.name, k, c.sim_time_ns, emu->true_pose(),
+                                                    emu->true_twist()));
+      if ((k - u.core.first_period()) % status_every_ == 0) publish_status(u);
+    }
     return true;
   }
 

@@ -233,10 +233,11 @@ struct WriterCore {
   std::unique_ptr<detail::WriterBackend> dds;
   const QosProfile qos;
   const Ops ops;
-  /// Keep-all transient local: held back from DDS while no other participant reads it.
+  /// Transient local: held back from DDS while no other participant reads it; what the history
+  /// still holds (keep all: every sample; keep last: the newest of each instance) goes to DDS once
+  /// one does, as DDS gives a late reader the writer's history.
   [[nodiscard]] bool holds() const {
-    return qos.durability == QosProfile::Durability::kTransientLocal &&
-           qos.history == QosProfile::History::kKeepAll;
+    return qos.durability == QosProfile::Durability::kTransientLocal;
   }
 
   std::mutex history_mutex;  ///< history, next_seq (taken under the topic's lock)

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <thread>
 
 #include "test_support.hpp"
@@ -670,6 +671,23 @@ TEST(BusIntraProcess, KeptSamplesReachAReaderOfAnotherProcessThatComesLate) {
   const auto next = take_n(late, 2, 1s);
   ASSERT_EQ(next.size(), 1u);
   EXPECT_EQ(next[0].seq, make_sample<Pose>(4).seq);
+
+  // state = keep last 1, transient local: kept too (no DDS write while nobody else reads), and
+  // a reader of another process that comes late gets the newest of each instance, and only that.
+  Writer<Pose> latched(*composed, "suite/pose_state", qos::kState);
+  Pose a = make_sample<Pose>(1);
+  a.robot = "alpha";
+  Pose b = make_sample<Pose>(2);
+  b.robot = "beta";
+  Pose a2 = make_sample<Pose>(3);
+  a2.robot = "alpha";
+  for (const Pose& m : {a, b, a2}) ASSERT_EQ(latched.write(m), WriteResult::kOk);
+  Reader<Pose> late_state(*other, "suite/pose_state", qos::kState);
+  const auto newest = take_n(late_state, 3, 2s);
+  ASSERT_EQ(newest.size(), 2u);
+  // Across instances DDS keeps no order (Fast DDS takes instance by instance).
+  std::set<std::uint32_t> seqs{newest[0].seq, newest[1].seq};
+  EXPECT_EQ(seqs, (std::set<std::uint32_t>{b.seq, a2.seq}));
 }
 
 TEST(BusIntraProcess, FollowsTheProfilesHistoryDurabilityAndReliability) {

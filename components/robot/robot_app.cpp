@@ -89,6 +89,30 @@ robot::RobotCore make_core(Context& ctx, const RobotOptions& o, std::uint32_t fi
   return robot::RobotCore(config, o.initial_pose, first_period);
 }
 
+/// Before period 0: until the clock and the encoders have their readers and wheel_cmd a writer
+/// (--wait-for, --wait-for-encoders), at most --match-timeout. False on a stop or a time-out
+/// (logged with the counts).
+bool wait_for_readers(const Context& ctx, const RobotOptions& o,
+                      const bus::Writer<bus::Clock>& clock,
+                      const bus::Writer<bus::EncoderSample>& encoders,
+                      const bus::Reader<bus::WheelCommand>& wheel_cmd) {
+  const auto deadline = steady_clock::now() + std::chrono::duration_cast<steady_clock::duration>(
+                                                  std::chrono::duration<double>(o.match_timeout_s));
+  while (clock.matched() < o.wait_clock_readers || encoders.matched() < o.wait_encoder_readers ||
+         wheel_cmd.matched() < 1) {
+    if (component::stop_requested()) return false;
+    if (steady_clock::now() >= deadline) {
+      ctx.log->error(
+          "readers did not match in {} s: clock {}/{}, encoders {}/{}, wheel_cmd writers {}/1",
+          o.match_timeout_s, clock.matched(), o.wait_clock_readers, encoders.matched(),
+          o.wait_encoder_readers, wheel_cmd.matched());
+      return false;
+    }
+    std::this_thread::sleep_for(kPoll);
+  }
+  return true;
+}
+
 class RobotApp {
  public:
   RobotApp(Context& ctx, const RobotOptions& o, std::uint32_t first_period)
@@ -160,22 +184,7 @@ class RobotApp {
   }
 
   bool wait_for_readers() {
-    const auto deadline =
-        steady_clock::now() + std::chrono::duration_cast<steady_clock::duration>(
-                                  std::chrono::duration<double>(options_.match_timeout_s));
-    while (clock_.matched() < options_.wait_clock_readers ||
-           encoders_.matched() < options_.wait_encoder_readers || wheel_cmd_.matched() < 1) {
-      if (component::stop_requested()) return false;
-      if (steady_clock::now() >= deadline) {
-        ctx_.log->error(
-            "readers did not match in {} s: clock {}/{}, encoders {}/{}, wheel_cmd writers {}/1",
-            options_.match_timeout_s, clock_.matched(), options_.wait_clock_readers,
-            encoders_.matched(), options_.wait_encoder_readers, wheel_cmd_.matched());
-        return false;
-      }
-      std::this_thread::sleep_for(kPoll);
-    }
-    return true;
+    return robot_app::wait_for_readers(ctx_, options_, clock_, encoders_, wheel_cmd_);
   }
 
   /// Publishes clock{k}, encoders{k} (if delivered) and ground_truth{k}.
@@ -813,22 +822,7 @@ class FleetRobots {
   }
 
   bool wait_for_readers() {
-    const auto deadline =
-        steady_clock::now() + std::chrono::duration_cast<steady_clock::duration>(
-                                  std::chrono::duration<double>(options_.match_timeout_s));
-    while (clock_.matched() < options_.wait_clock_readers ||
-           encoders_.matched() < options_.wait_encoder_readers || wheel_cmd_.matched() < 1) {
-      if (component::stop_requested()) return false;
-      if (steady_clock::now() >= deadline) {
-        ctx_.log->error(
-            "readers did not match in {} s: clock {}/{}, encoders {}/{}, wheel_cmd writers {}/1",
-            options_.match_timeout_s, clock_.matched(), options_.wait_clock_readers,
-            encoders_.matched(), options_.wait_encoder_readers, wheel_cmd_.matched());
-        return false;
-      }
-      std::this_thread::sleep_for(kPoll);
-    }
-    return true;
+    return robot_app::wait_for_readers(ctx_, options_, clock_, encoders_, wheel_cmd_);
   }
 
   int lockstep() {

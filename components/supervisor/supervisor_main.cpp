@@ -106,25 +106,39 @@ bool wait_for_components(const wmr::component::Context& ctx, const Options& o) {
   }
 }
 
+/// The task id of every message: --task-id, else one from the clock (odd, never 0).
+void ensure_task_id(Options& o) {
+  if (o.task_id != 0) return;
+  const auto now = std::chrono::system_clock::now().time_since_epoch();
+  o.task_id = static_cast<std::uint32_t>(
+                  std::chrono::duration_cast<std::chrono::milliseconds>(now).count()) |
+              1u;
+}
+
+/// What the supervisor writes and reads, a robot's or a fleet's.
+struct Endpoints {
+  explicit Endpoints(wmr::component::Context& ctx)
+      : tasks(*ctx.participant, ctx.topic(bus::topics::kTask), bus::qos::kCommand),
+        status_writer(*ctx.participant, ctx.topic(bus::topics::kTaskStatus), bus::qos::kCommand),
+        statuses(*ctx.participant, ctx.topic(bus::topics::kTaskStatus), bus::qos::kCommand),
+        estops(*ctx.participant, ctx.topic(bus::topics::kEmergencyStop),
+               ctx.qos(bus::topics::kEmergencyStop)) {
+    statuses.on_event(wmr::component::writer_watch(
+        ctx, statuses.topic(), "a step cannot end until the controller is back"));
+  }
+  bus::Writer<bus::Task> tasks;
+  bus::Writer<bus::TaskStatus> status_writer;
+  bus::Reader<bus::TaskStatus> statuses;
+  bus::Reader<bus::EmergencyStop> estops;
+};
+
 int supervise(wmr::component::Context& ctx, Options& o) {
   const wmr::task::Plan& plan = *o.plan;
   const double ts = ctx.run_config.period_s;
-  if (o.task_id == 0) {
-    const auto now = std::chrono::system_clock::now().time_since_epoch();
-    o.task_id = static_cast<std::uint32_t>(
-                    std::chrono::duration_cast<std::chrono::milliseconds>(now).count()) |
-                1u;
-  }
+  ensure_task_id(o);
   wmr::supervisor::Sequencer seq(plan, ctx.options.robot, o.task_id);
-  bus::Writer<bus::Task> tasks(*ctx.participant, ctx.topic(bus::topics::kTask), bus::qos::kCommand);
-  bus::Writer<bus::TaskStatus> status_writer(*ctx.participant, ctx.topic(bus::topics::kTaskStatus),
-                                             bus::qos::kCommand);
-  bus::Reader<bus::TaskStatus> statuses(*ctx.participant, ctx.topic(bus::topics::kTaskStatus),
-                                        bus::qos::kCommand);
-  statuses.on_event(wmr::component::writer_watch(ctx, statuses.topic(),
-                                                 "a step cannot end until the controller is back"));
-  bus::Reader<bus::EmergencyStop> estops(*ctx.participant, ctx.topic(bus::topics::kEmergencyStop),
-                                         ctx.qos(bus::topics::kEmergencyStop));
+  Endpoints e(ctx);
+  auto& [tasks, status_writer, statuses, estops] = e;
   bus::Reader<bus::RobotStatus> robot_status(*ctx.participant, ctx.topic(bus::topics::kRobotStatus),
                                              ctx.qos(bus::topics::kRobotStatus));
   wmr::component::EstopLatch estop;
@@ -285,24 +299,12 @@ int supervise(wmr::component::Context& ctx, Options& o) {
 int supervise_fleet(wmr::component::Context& ctx, Options& o) {
   const wmr::config::Fleet& fleet = *ctx.options.fleet;
   const double ts = ctx.run_config.period_s;
-  if (o.task_id == 0) {
-    const auto now = std::chrono::system_clock::now().time_since_epoch();
-    o.task_id = static_cast<std::uint32_t>(
-                    std::chrono::duration_cast<std::chrono::milliseconds>(now).count()) |
-                1u;
-  }
+  ensure_task_id(o);
   std::vector<wmr::supervisor::Sequencer> seqs;
   for (const auto& r : fleet.robots) seqs.emplace_back(r.plan, r.name, o.task_id);
   const wmr::component::RobotIndex index(ctx.options.robots);
-  bus::Writer<bus::Task> tasks(*ctx.participant, ctx.topic(bus::topics::kTask), bus::qos::kCommand);
-  bus::Writer<bus::TaskStatus> status_writer(*ctx.participant, ctx.topic(bus::topics::kTaskStatus),
-                                             bus::qos::kCommand);
-  bus::Reader<bus::TaskStatus> statuses(*ctx.participant, ctx.topic(bus::topics::kTaskStatus),
-                                        bus::qos::kCommand);
-  statuses.on_event(wmr::component::writer_watch(ctx, statuses.topic(),
-                                                 "a step cannot end until the controller is back"));
-  bus::Reader<bus::EmergencyStop> estops(*ctx.participant, ctx.topic(bus::topics::kEmergencyStop),
-                                         ctx.qos(bus::topics::kEmergencyStop));
+  Endpoints e(ctx);
+  auto& [tasks, status_writer, statuses, estops] = e;
   std::vector<wmr::component::EstopLatch> latches(seqs.size());
   std::vector<bool> stopped(seqs.size(), false);  // ended by an emergency stop
   auto send = [&](const bus::Task& t) {

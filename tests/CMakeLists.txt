@@ -6,8 +6,9 @@
 # 224-228: serial_realtime; 230: the recorder SIGKILL test (docs/RELIABILITY.md);
 # components/lockstep_check has 120..129,
 # components/robot 130..139 (130 refusals, 131 swap, 132 the bench_realtime smoke of tools/bench,
-# 133 free for hand runs), libs/bus 1..109); each test removes the Fast DDS
-# /dev/shm files its processes would leave (failing if there were any).
+# 133 free for hand runs, 134 deploy/deployments/local_fleet.yaml, 135 the bench_fleet smoke),
+# libs/bus 1..109); each test removes the Fast DDS /dev/shm files its processes would leave
+# (failing if there were any).
 set(WMR_SYSTEM_TARGETS wmr-sim wmr-run wmr-launch wmr-robot wmr-odometry wmr-planner wmr-controller
                        wmr-supervisor wmr-recorder wmr-recording wmr-replay wmr-board wmr-bridge
                        wmr-topic)

@@ -8,7 +8,7 @@ target_link_libraries(wmr_component PUBLIC wmr_core wmr_config wmr::bus CLI11::C
 
 if(WMR_BUILD_TESTS)
   add_executable(wmr_component_tests test/test_convert.cpp test/test_context.cpp
-                                   test/test_options.cpp test/test_estop.cpp)
+                                   test/test_options.cpp test/test_estop.cpp test/test_fleet.cpp)
   target_link_libraries(wmr_component_tests PRIVATE wmr_component GTest::gtest GTest::gtest_main
                                                     wmr_warnings)
   gtest_discover_tests(wmr_component_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "unit")

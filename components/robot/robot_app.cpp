@@ -1014,6 +1014,11 @@ int run(Context& ctx, RobotOptions options) {
           "--fleet: a fleet's robot process does not resume (--resume, a restart): start the "
           "fleet again");
     }
+    if (options.max_served_periods != 0 || options.report_every_s > 0.0) {
+      throw std::invalid_argument(
+          "--fleet: --max-served-periods and --report-every-s are for a robot alone; a fleet "
+          "stops after --max-periods and writes --report at its end");
+    }
     FleetRobots fleet(ctx, options);
     return fleet.run();
   }

@@ -11,6 +11,11 @@ if(WMR_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_realtime_smoke.sh
                    $<TARGET_FILE:wmr-bench-realtime> 132)
   set_tests_properties(tools.bench_realtime_smoke PROPERTIES LABELS "tools;bench" TIMEOUT 60)
+  # Smoke of tools/wmr bench fleet (tools/bench/fleet.py): 4 robots for 2 s in real time, split and
+  # composed, on domain 135.
+  add_test(NAME tools.bench_fleet_smoke
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_fleet_smoke.sh ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} 135)
+  set_tests_properties(tools.bench_fleet_smoke PROPERTIES LABELS "tools;bench" TIMEOUT 120)
 endif()
 
 # wmr-bench-serial (tools/wmr bench serial): the serial driver against wmr-board through a pty,

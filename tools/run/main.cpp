@@ -264,7 +264,10 @@ int report_fleet(const Options& o, const fs::path& recording, int supervisor_rc)
     }
     std::cout << j.dump(2) << "\n";
   } else {
-    std::cerr << "wmr run: one row per robot, in the fleet file's order\n";
+    // The table names each row by its robot (its task is in the fleet file).
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      results[i].plan.name = o.fleet->robots[i].name;
+    }
     std::cout << wmr::report::table(results);
   }
   if (all_ok != (supervisor_rc == 0)) {

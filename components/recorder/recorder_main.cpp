@@ -348,8 +348,7 @@ int record(wmr::component::Context& ctx, const Options& o) {
   // has acknowledged each sample, and only then leaves. So once every per-period topic's writers
   // have left and the readers have gone quiet (their histories delivered), nothing is missing.
   // A vendor may see another's participant leave only at its lease's end (Fast DDS a Cyclone
-  // one): once the run's end is in, 200 ms of silence also ends it. At most 2.5 s (a writer that
-  // hangs), within the launcher's grace of 3 s.
+  // one): once the run's end is in, 200 ms of silence also ends it.
   // Real time: once the run's end is in (the last period's ground truth and the status that
   // ended it) and the readers are quiet; without a known end, once nothing came for 200 ms; a
   // writer that never stops is cut after 1 s.
@@ -367,7 +366,10 @@ int record(wmr::component::Context& ctx, const Options& o) {
     const bool end_in = fin >= 0 && end.truth_seq.load() >= fin && end.end_status.load() >= fin;
     if (lockstep) {
       if (writers_left && quiet >= 20'000'000) break;
-      if ((end_in && quiet >= 200'000'000) || now - drain_start >= 2'500'000'000) break;
+      if (end_in && quiet >= 200'000'000) break;
+      // Every writer gone: what is left is this recorder's own backlog, up to 2.5 s (inside the
+      // launcher's grace of 3 s). A writer that stays (one that is not the run's) cuts it at 1 s.
+      if (now - drain_start >= (writers_left ? 2'500'000'000 : 1'000'000'000)) break;
     } else {
       if (end_in && quiet >= 20'000'000) break;
       if (quiet >= 200'000'000 || now - drain_start >= 1'000'000'000) break;

@@ -132,6 +132,28 @@ struct Endpoints {
   bus::Reader<bus::EmergencyStop> estops;
 };
 
+/// After wait_for_components: a participant discovered is not yet an endpoint matched, and a
+/// reader that the task writer has not matched misses every task if the run is short (the
+/// recorder of a step refused at once had none). Waits, at most 2 s, until the task writer has
+/// matched a reader in each expected participant that may read tasks (all but the odometry's).
+void wait_for_task_readers(const wmr::component::Context& ctx, const Options& o,
+                           const bus::Writer<bus::Task>& tasks) {
+  std::int32_t want = 0;
+  for (const auto& e : o.expect) {
+    if (e == ctx.options.participant_name) continue;
+    if (e.substr(0, e.find('@')) != "odometry") ++want;
+  }
+  const auto until = SteadyClock::now() + std::chrono::seconds(2);
+  while (tasks.matched() < want && SteadyClock::now() < until &&
+         !wmr::component::stop_requested()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  if (tasks.matched() < want) {
+    ctx.log->warn("{}: {} of {} readers matched after 2 s: starting anyway", tasks.topic(),
+                  tasks.matched(), want);
+  }
+}
+
 int supervise(wmr::component::Context& ctx, Options& o) {
   const wmr::task::Plan& plan = *o.plan;
   const double ts = ctx.run_config.period_s;
@@ -189,7 +211,10 @@ int supervise(wmr::component::Context& ctx, Options& o) {
         std::chrono::duration<double>(o.linger_s)));
     return 1;
   }
-  if (!o.expect.empty() && !wait_for_components(ctx, o)) return 1;
+  if (!o.expect.empty()) {
+    if (!wait_for_components(ctx, o)) return 1;
+    wait_for_task_readers(ctx, o, tasks);
+  }
   ctx.log->info("task '{}' from {}: {} steps, task id {}", plan.name, o.task_file, n, o.task_id);
   const auto wall_start = SteadyClock::now();
   std::vector<std::uint32_t> starts{0};
@@ -331,7 +356,10 @@ int supervise_fleet(wmr::component::Context& ctx, Options& o) {
         std::chrono::duration<double>(o.linger_s)));
     return 1;
   }
-  if (!o.expect.empty() && !wait_for_components(ctx, o)) return 1;
+  if (!o.expect.empty()) {
+    if (!wait_for_components(ctx, o)) return 1;
+    wait_for_task_readers(ctx, o, tasks);
+  }
   ctx.log->info("fleet '{}': {} robots, task id {}", fleet.name, seqs.size(), o.task_id);
   const auto wall_start = SteadyClock::now();
   for (const auto& q : seqs) send(q.first());

@@ -22,6 +22,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <optional>
 #include <thread>
 
 #include "wmr/bus/bus.hpp"
@@ -92,12 +93,19 @@ int estop(wmr::component::Context& ctx, const Options& o) {
 
   // The robot's acknowledgement: a robot_status obeying this very sample.
   bool acked = false;
+  // Holding: the robot obeys a release (another sample: its own seq, not engaged). The holder may
+  // miss the release tool's sample itself (that tool may be gone before this reader matched it);
+  // the robot's status says it too. A robot that obeys no sample (seq 0) releases nothing.
+  std::optional<std::uint32_t> released_seq;
   auto poll_ack = [&] {
     bus::RobotStatus s;
     while (status.take(s)) {
       if (!acked && s.estop_seq == m.seq && s.estop_engaged == m.engaged) {
         acked = true;
         ctx.log->info("acknowledged by the robot {} at period {}", ctx.options.robot, s.period);
+      } else if (acked && m.engaged && !s.estop_engaged && s.estop_seq != 0 &&
+                 s.estop_seq != m.seq) {
+        released_seq = s.estop_seq;
       }
     }
   };
@@ -127,6 +135,11 @@ int estop(wmr::component::Context& ctx, const Options& o) {
       poll_ack();
       if (!latch.engaged()) {
         ctx.log->info("released by {}: no longer holding", latch.newest()->source.view());
+        break;
+      }
+      if (released_seq) {
+        ctx.log->info("the robot {} obeys a release (seq {}): no longer holding", ctx.options.robot,
+                      *released_seq);
         break;
       }
     }
